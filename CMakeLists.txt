@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.25)
+project(ambc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(AMBC_BUILD_TESTS "Build the test suite" ON)
+option(AMBC_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# The runtime: what generated headers include. Header-only on purpose, so a
+# controller build needs nothing but a C++17 compiler and this include path.
+add_library(ambc_runtime INTERFACE)
+add_library(ambc::runtime ALIAS ambc_runtime)
+target_include_directories(ambc_runtime INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/runtime/include>
+  $<INSTALL_INTERFACE:include>)
+target_compile_features(ambc_runtime INTERFACE cxx_std_17)
+
+# Templates of the emitted text are compiled into the binary, so an installed
+# ambc never looks for files next to itself.
+file(GLOB AMBC_TEMPLATES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/templates/*.mustache)
+set(AMBC_TEMPLATE_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/embedded_templates.cpp)
+add_custom_command(
+  OUTPUT ${AMBC_TEMPLATE_SOURCE}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${AMBC_TEMPLATE_SOURCE} -DTEMPLATES="${AMBC_TEMPLATES}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_templates.cmake
+  DEPENDS ${AMBC_TEMPLATES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_templates.cmake
+  COMMENT "Embedding emitter templates")
+
+configure_file(compiler/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated_include/ambc_version.hpp @ONLY)
+
+file(GLOB_RECURSE AMBC_COMPILER_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/compiler/*.cpp)
+list(FILTER AMBC_COMPILER_SOURCES EXCLUDE REGEX "/compiler/driver/")
+add_library(ambc_compiler STATIC ${AMBC_COMPILER_SOURCES} ${AMBC_TEMPLATE_SOURCE})
+target_include_directories(ambc_compiler PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/compiler
+  ${CMAKE_CURRENT_BINARY_DIR}/generated_include)
+target_link_libraries(ambc_compiler PUBLIC PkgConfig::GINAC Eigen3::Eigen fmt::fmt yaml-cpp nlohmann_json::nlohmann_json)
+# Identical output on every machine: no fused multiply-add contraction.
+target_compile_options(ambc_compiler PUBLIC -Wall -Wextra -ffp-contract=off)
+
+add_executable(ambc compiler/driver/main.cpp)
+target_link_libraries(ambc PRIVATE ambc_compiler CLI11::CLI11)
+
+install(TARGETS ambc RUNTIME DESTINATION bin)
+install(DIRECTORY runtime/include/ DESTINATION include)
+
+if(AMBC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(AMBC_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,112 @@
+// The actuator IR: what a validated spec says, with every expression exact.
+//
+// The spec reader produces it; the model stage reads it and nothing else. All
+// expressions are GiNaC expressions in the dof symbols only: parameters, `pi`,
+// `deg`, `mu0` and a ring pole's `theta` are already substituted by their
+// exact values (rationals, Pi, cos(7/18*Pi), ...), so the model can simplify
+// exactly and never sees a floating-point literal.
+#pragma once
+
+#include <ginac/ginac.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ir/diagnostics.hpp"
+
+namespace ambc::ir {
+
+enum class DofKind { translation, rotation };
+
+struct Parameter {
+    std::string name;
+    GiNaC::ex value;          // exact
+    std::string source_text;  // as written in the spec
+    SourceLocation where;
+};
+
+struct Dof {
+    std::string name;
+    GiNaC::realsymbol symbol;  // the one symbol every gap expression uses for this dof
+    GiNaC::ex nominal;         // exact nominal value (default 0)
+    DofKind kind = DofKind::translation;
+    SourceLocation where;
+};
+
+struct Pole {
+    int number = 0;                // 1-based, as the papers and the spec count poles
+    std::string label;             // optional user label, empty if none
+    std::optional<GiNaC::ex> angle;  // radians, exact; absent for poles without an orientation
+    GiNaC::ex gap;                 // g(q) in metres, exact, in dof symbols only
+    GiNaC::ex area;                // m^2, exact, > 0
+    GiNaC::ex turns;               // exact, > 0
+    std::string gap_source;        // the gap expression as the user wrote it
+    SourceLocation where;
+    SourceLocation gap_where;
+};
+
+// Flux path segments of one circuit's stator back iron or rotor journal
+// (eq 34-38). Segment k joins pole k and pole k+1 of the circuit, cyclically,
+// so a circuit of n > 2 poles has n segments; a two-pole circuit (a horseshoe)
+// has one.
+struct IronPath {
+    std::vector<GiNaC::ex> areas;    // m^2, one per segment, > 0
+    std::vector<GiNaC::ex> lengths;  // m, one per segment, > 0 (default 1: equal segments)
+    SourceLocation where;
+};
+
+// Poles that share one stator and one rotor iron path: Ampere's law around any
+// loop through two of its poles and flux conservation at its nodes (eq 1-3).
+struct Circuit {
+    std::vector<int> poles;  // 0-based indices into Actuator::poles, in stator order
+    std::optional<IronPath> back_iron;
+    std::optional<IronPath> journal;
+    SourceLocation where;
+
+    [[nodiscard]] std::size_t segment_count() const { return poles.size() > 2 ? poles.size() : 1; }
+};
+
+// One independent current driving a set of pole coils in series (the K of eq 15-16).
+struct CoilSet {
+    struct Member {
+        int pole = 0;   // 0-based pole index
+        int sign = 1;   // +1 or -1: reverse series
+    };
+    std::vector<Member> members;
+    SourceLocation where;
+};
+
+enum class NullSpacePolicy {
+    remove,  // K spans the complement of the currents that make no flux (eq 21)
+    keep,    // K as the series sets and failures give it
+};
+
+struct Coils {
+    // Independent currents in order. The reader fills it: poles named in no
+    // set get a coil of their own, so this list is always complete.
+    std::vector<CoilSet> sets;
+    std::vector<int> failed_poles;  // 0-based; a set containing one of them carries no current
+    std::vector<SourceLocation> failed_where;
+    NullSpacePolicy null_space = NullSpacePolicy::remove;
+};
+
+struct Iron {
+    std::optional<GiNaC::ex> saturation;  // B_sat in tesla, > 0
+    SourceLocation where;
+};
+
+struct Actuator {
+    std::string name;         // C++ identifier: namespace ambc::<name>
+    std::string title;        // one line of description, may be empty
+    std::string spec_file;    // the file name as given on the command line (for messages only)
+    std::string spec_basename;  // file name without directories: printed in generated headers
+    std::vector<Parameter> parameters;
+    std::vector<Dof> dofs;
+    std::vector<Pole> poles;
+    std::vector<Circuit> circuits;
+    Coils coils;
+    Iron iron;
+};
+
+}  // namespace ambc::ir

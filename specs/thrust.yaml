@@ -1,0 +1,30 @@
+# Double-acting thrust bearing: Maslen, Knospe & Zhu, "An enhanced dynamic
+# model for the actuator/amplifier pair in AMB systems", Table I. Two magnets,
+# each an inner and an outer annular pole joined by its own iron, act on the
+# thrust disk from either side. Each magnet's 145-turn coil sits in the slot
+# between its poles; it is modelled as half its turns on each pole in reverse
+# series, which puts the same 145*I round the magnet's loop.
+name: thrust
+title: Double-acting thrust bearing (dynamics paper, Table I)
+parameters:
+  g0: 1.0e-3                 # nominal air gap [m]
+  r_inner_in: 51.69e-3       # inner radius, inner pole piece [m]
+  r_inner_out: 68.32e-3      # outer radius, inner pole piece [m]
+  r_outer_in: 90.83e-3       # inner radius, outer pole piece [m]
+  r_outer_out: 101.2e-3      # outer radius, outer pole piece [m]
+  N: 145                     # coil turns of each magnet
+  A_inner: pi*(r_inner_out^2 - r_inner_in^2)
+  A_outer: pi*(r_outer_out^2 - r_outer_in^2)
+dofs: [z]
+pole_defaults:
+  turns: N/2
+poles:
+  - {label: magnet 1 inner, area: A_inner, gap: g0 - z}
+  - {label: magnet 1 outer, area: A_outer, gap: g0 - z}
+  - {label: magnet 2 inner, area: A_inner, gap: g0 + z}
+  - {label: magnet 2 outer, area: A_outer, gap: g0 + z}
+circuits: [[1, 2], [3, 4]]
+coils:
+  sets:
+    - [1, -2]
+    - [3, -4]
