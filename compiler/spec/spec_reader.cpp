@@ -1,0 +1,1098 @@
+#include "spec/spec_reader.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <tuple>
+#include <utility>
+
+#include "spec/expression_parser.hpp"
+
+namespace ambc::spec {
+namespace {
+
+using GiNaC::ex;
+
+// A ring of more poles than this is a typo, not a bearing, and expanding it
+// would only flood the user with one message per pole.
+constexpr long max_ring_count = 1000;
+
+const std::vector<std::string> top_level_keys = {"name",    "title",    "parameters", "dofs", "pole_defaults",
+                                                 "poles",   "circuits", "coils",      "iron"};
+const std::vector<std::string> pole_keys = {"label", "angle", "gap", "area", "turns", "ring"};
+const std::vector<std::string> pole_default_keys = {"angle", "gap", "area", "turns"};
+const std::vector<std::string> ring_keys = {"count", "first_angle", "gap", "area", "turns"};
+const std::vector<std::string> dof_keys = {"name", "nominal", "kind"};
+const std::vector<std::string> circuit_keys = {"poles", "back_iron", "journal"};
+const std::vector<std::string> coils_keys = {"sets", "failed", "null_space"};
+const std::vector<std::string> iron_keys = {"saturation", "back_iron", "journal"};
+const std::vector<std::string> iron_path_keys = {"area", "length"};
+
+bool is_identifier(std::string_view s) {
+    if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
+    return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+}
+
+// Spec names become C++ names in the generated header.
+bool is_cpp_keyword(std::string_view s) {
+    static const std::set<std::string_view> keywords = {
+        "alignas",   "alignof",    "and",          "and_eq",       "asm",         "auto",      "bitand",
+        "bitor",     "bool",       "break",        "case",         "catch",       "char",      "char8_t",
+        "char16_t",  "char32_t",   "class",        "compl",        "concept",     "const",     "consteval",
+        "constexpr", "constinit",  "const_cast",   "continue",     "co_await",    "co_return", "co_yield",
+        "decltype",  "default",    "delete",       "do",           "double",      "dynamic_cast", "else",
+        "enum",      "explicit",   "export",       "extern",       "false",       "float",     "for",
+        "friend",    "goto",       "if",           "inline",       "int",         "long",      "mutable",
+        "namespace", "new",        "noexcept",     "not",          "not_eq",      "nullptr",   "operator",
+        "or",        "or_eq",      "private",      "protected",    "public",      "register",  "reinterpret_cast",
+        "requires",  "return",     "short",        "signed",       "sizeof",      "static",    "static_assert",
+        "static_cast", "struct",   "switch",       "template",     "this",        "thread_local", "throw",
+        "true",      "try",        "typedef",      "typeid",       "typename",    "union",     "unsigned",
+        "using",     "virtual",    "void",         "volatile",     "wchar_t",     "while",     "xor",
+        "xor_eq"};
+    return keywords.count(s) != 0;
+}
+
+// Names a parameter or dof may not take, because expressions already give them a meaning.
+bool is_reserved_name(const std::string& s) {
+    if (s == "theta" || builtin_constants().count(s) != 0) return true;
+    const auto& functions = builtin_functions();
+    return std::find(functions.begin(), functions.end(), s) != functions.end();
+}
+
+std::string kind_of(const YAML::Node& node) {
+    switch (node.Type()) {
+        case YAML::NodeType::Scalar: return "a scalar";
+        case YAML::NodeType::Sequence: return "a list";
+        case YAML::NodeType::Map: return "a map";
+        default: return "nothing";
+    }
+}
+
+std::string format_g(double value) { return fmt::format("{:g}", value); }
+
+// The numeric value of a constant expression; nullopt when it is not a real number.
+std::optional<double> real_value(const ex& e) {
+    try {
+        const ex value = GiNaC::evalf(e);
+        if (!GiNaC::is_a<GiNaC::numeric>(value)) return std::nullopt;
+        const auto& number = GiNaC::ex_to<GiNaC::numeric>(value);
+        if (!number.is_real()) return std::nullopt;
+        return number.to_double();
+    } catch (const std::exception&) {
+        return std::nullopt;
+    }
+}
+
+struct Field {
+    std::string key;
+    YAML::Node key_node;
+    YAML::Node value;
+};
+
+class Fields {
+public:
+    void add(Field field) { fields_.push_back(std::move(field)); }
+    // An unknown key that is probably `key` misspelt: then "missing key"
+    // would only repeat the "unknown key" message in other words.
+    void note_misspelling_of(const std::string& key) { misspelt_.insert(key); }
+    [[nodiscard]] bool given_or_misspelt(const std::string& key) const {
+        return find(key) != nullptr || misspelt_.count(key) != 0;
+    }
+    [[nodiscard]] const Field* find(std::string_view key) const {
+        for (const auto& field : fields_)
+            if (field.key == key) return &field;
+        return nullptr;
+    }
+    [[nodiscard]] const std::vector<Field>& all() const { return fields_; }
+
+private:
+    std::vector<Field> fields_;
+    std::set<std::string> misspelt_;
+};
+
+// An expression as it stands in the file.
+struct ExpressionText {
+    std::string text;
+    SourceLocation where;  // its first character
+    // The text is a verbatim copy of the source line from `where` on, so an
+    // offset into it is a column offset. Not so for a scalar folded over
+    // several lines or one with escapes; errors in those point at its start.
+    bool verbatim = true;
+};
+
+struct PoleKeys {
+    std::optional<ExpressionText> gap;
+    std::optional<ExpressionText> area;
+    std::optional<ExpressionText> turns;
+};
+
+// A back_iron or journal map, not yet evaluated: a shared one is evaluated
+// once per circuit that uses it.
+struct IronPathSpec {
+    std::string which;  // "back_iron" or "journal"
+    std::optional<Field> area;
+    std::optional<Field> length;
+    SourceLocation where;
+};
+
+class SpecReader {
+public:
+    SpecReader(const std::string& text, std::string file_name) : file_(std::move(file_name)) {
+        std::string line;
+        std::istringstream in(text);
+        while (std::getline(in, line)) {
+            if (!line.empty() && line.back() == '\r') line.pop_back();
+            lines_.push_back(line);
+        }
+        source_ = text;
+    }
+
+    ir::Actuator read() {
+        actuator_.spec_file = file_;
+        actuator_.spec_basename = std::filesystem::path(file_).filename().string();
+
+        YAML::Node root;
+        try {
+            root = YAML::Load(source_);
+        } catch (const YAML::Exception& e) {
+            throw SpecError(at(e.mark), "YAML: " + e.msg);
+        }
+        if (root.IsNull()) {
+            error(SourceLocation{file_, 1, 1}, "missing required key 'name'");
+        } else if (!root.IsMap()) {
+            error(location(root), "expected a map of spec keys, got " + kind_of(root));
+        } else {
+            read_spec(root);
+        }
+        finish();
+        return std::move(actuator_);
+    }
+
+private:
+    std::string file_;
+    std::string source_;
+    std::vector<std::string> lines_;
+    std::vector<Diagnostic> diagnostics_;
+    ir::Actuator actuator_;
+
+    // Parameters, dof nominals, angles, ring counts and iron: constants.
+    NameScope constant_scope_;
+    // Gap, area and turns: constants and dofs; each pole adds its theta.
+    NameScope pole_scope_;
+    std::map<std::string, ExpressionText> pole_defaults_;
+    // Defaults given but not as an expression (reported): poles without the
+    // key are not "missing" it.
+    std::set<std::string> unusable_defaults_;
+    std::vector<IronPathSpec> iron_paths_;  // iron's own back_iron/journal
+    // Pole numbers in circuits and coils mean what the user thinks only if
+    // every pole entry produced its poles; otherwise checks on them would
+    // report errors that are only echoes of the first.
+    bool poles_complete_ = true;
+    bool gaps_complete_ = true;
+
+    // ---- positions and diagnostics -------------------------------------
+
+    [[nodiscard]] SourceLocation at(const YAML::Mark& mark) const {
+        if (mark.is_null() || mark.line < 0) return SourceLocation{file_, 0, 0};
+        return SourceLocation{file_, mark.line + 1, mark.column + 1};
+    }
+
+    [[nodiscard]] bool is_quoted(const YAML::Node& node) const {
+        const YAML::Mark mark = node.Mark();
+        if (!node.IsScalar() || mark.line < 0 || mark.line >= static_cast<int>(lines_.size())) return false;
+        const std::string& line = lines_[mark.line];
+        if (mark.column < 0 || mark.column >= static_cast<int>(line.size())) return false;
+        return line[mark.column] == '"' || line[mark.column] == '\'';
+    }
+
+    // For a scalar: its first character, inside the quotes if it has any.
+    [[nodiscard]] SourceLocation location(const YAML::Node& node) const {
+        SourceLocation where = at(node.Mark());
+        if (is_quoted(node)) ++where.column;
+        return where;
+    }
+
+    // A missing value has no position of its own that means anything, so
+    // point at its key.
+    [[nodiscard]] SourceLocation location(const Field& field) const {
+        return field.value.IsNull() ? location(field.key_node) : location(field.value);
+    }
+
+    void error(SourceLocation where, std::string message) {
+        diagnostics_.push_back(Diagnostic{std::move(where), std::move(message)});
+    }
+
+    void finish() {
+        std::stable_sort(diagnostics_.begin(), diagnostics_.end(), [](const Diagnostic& a, const Diagnostic& b) {
+            return std::tie(a.where.line, a.where.column) < std::tie(b.where.line, b.where.column);
+        });
+        // A shared default or ring key is evaluated once per pole; say each problem once.
+        std::set<std::tuple<int, int, std::string>> seen;
+        std::vector<Diagnostic> unique;
+        for (auto& d : diagnostics_)
+            if (seen.emplace(d.where.line, d.where.column, d.message).second) unique.push_back(std::move(d));
+        if (!unique.empty()) throw SpecError(std::move(unique));
+    }
+
+    // ---- generic node readers --------------------------------------------
+
+    // The keys of a map, each checked against `allowed`.
+    Fields read_fields(const YAML::Node& map, const std::string& context, const std::vector<std::string>& allowed) {
+        Fields fields;
+        for (const auto& entry : map) {
+            const YAML::Node& key = entry.first;
+            if (!key.IsScalar()) {
+                error(location(key), "expected a key name in " + context + ", got " + kind_of(key));
+                continue;
+            }
+            const std::string& name = key.Scalar();
+            if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+                error(location(key), "unknown key '" + name + "' in " + context + did_you_mean(name, allowed));
+                if (const auto meant = closest_name(name, allowed)) fields.note_misspelling_of(*meant);
+                continue;
+            }
+            if (fields.find(name) != nullptr) {
+                error(location(key), "duplicate key '" + name + "' in " + context);
+                continue;
+            }
+            fields.add(Field{name, key, entry.second});
+        }
+        return fields;
+    }
+
+    void require(const Fields& fields, const std::string& key, const std::string& context, const SourceLocation& where) {
+        if (fields.given_or_misspelt(key)) return;
+        error(where, context == "spec" ? "missing required key '" + key + "'"
+                                       : "missing required key '" + key + "' in " + context);
+    }
+
+    std::optional<std::string> read_string(const Field& field) {
+        if (!field.value.IsScalar()) {
+            error(location(field), "expected a string for '" + field.key + "', got " + kind_of(field.value));
+            return std::nullopt;
+        }
+        return field.value.Scalar();
+    }
+
+    // A list value; a missing value counts as an empty list.
+    std::optional<YAML::Node> read_list(const Field& field) {
+        if (field.value.IsNull()) return YAML::Node(YAML::NodeType::Sequence);
+        if (!field.value.IsSequence()) {
+            error(location(field), "expected a list for '" + field.key + "', got " + kind_of(field.value));
+            return std::nullopt;
+        }
+        return field.value;
+    }
+
+    // A map value; a missing value counts as an empty map.
+    std::optional<YAML::Node> read_map(const Field& field) {
+        if (field.value.IsNull()) return YAML::Node(YAML::NodeType::Map);
+        if (!field.value.IsMap()) {
+            error(location(field), "expected a map for '" + field.key + "', got " + kind_of(field.value));
+            return std::nullopt;
+        }
+        return field.value;
+    }
+
+    [[nodiscard]] ExpressionText expression_text_of(const YAML::Node& scalar) const {
+        ExpressionText expression{scalar.Scalar(), location(scalar), false};
+        const YAML::Mark mark = scalar.Mark();
+        if (mark.line >= 0 && mark.line < static_cast<int>(lines_.size())) {
+            const std::string& line = lines_[mark.line];
+            const auto first = static_cast<std::size_t>(expression.where.column - 1);
+            expression.verbatim = first <= line.size() && line.compare(first, expression.text.size(), expression.text) == 0;
+        }
+        return expression;
+    }
+
+    std::optional<ExpressionText> read_expression_text(const Field& field) {
+        if (!field.value.IsScalar()) {
+            error(location(field),
+                  "expected a number or expression for '" + field.key + "', got " + kind_of(field.value));
+            return std::nullopt;
+        }
+        return expression_text_of(field.value);
+    }
+
+    std::optional<ex> evaluate(const ExpressionText& expression, const NameScope& scope) {
+        try {
+            return parse_expression(expression.text, scope, expression.where);
+        } catch (const AlreadyReported&) {
+            return std::nullopt;
+        } catch (const SpecError& e) {
+            for (const auto& d : e.diagnostics()) error(expression.verbatim ? d.where : expression.where, d.message);
+            return std::nullopt;
+        }
+    }
+
+    std::optional<ex> read_constant(const Field& field) {
+        const auto text = read_expression_text(field);
+        if (!text) return std::nullopt;
+        return evaluate(*text, constant_scope_);
+    }
+
+    // "pole 2 has a non-positive area (-0.0001 m^2)": the value is printed
+    // because an expression that looks right can still come out negative.
+    void check_positive(const ex& value, const SourceLocation& where, const std::string& owner,
+                        const std::string& quantity, const std::string& unit, const std::string& qualifier = "") {
+        const auto number = real_value(value);
+        if (!number)
+            error(where, quantity + " of " + owner + " is not a real number" + qualifier);
+        else if (*number <= 0)
+            error(where, owner + " has a non-positive " + quantity + qualifier + " (" + format_g(*number) + " " + unit + ")");
+    }
+
+    // A 1-based pole number from a list of them. Returns it signed when
+    // `allow_sign`; nullopt (already reported) when it is not a valid one.
+    std::optional<int> read_pole_number(const YAML::Node& node, const std::string& list_key, const std::string& owner,
+                                        bool allow_sign) {
+        const std::string what = allow_sign ? "a signed pole number" : "a pole number";
+        if (!node.IsScalar()) {
+            error(location(node), "expected " + what + " for '" + list_key + "', got " + kind_of(node));
+            return std::nullopt;
+        }
+        const std::string& text = node.Scalar();
+        std::size_t digits_from = 0;
+        if (allow_sign && !text.empty() && (text[0] == '-' || text[0] == '+')) digits_from = 1;
+        const bool all_digits = text.size() > digits_from && text.size() - digits_from <= 9 &&
+                                std::all_of(text.begin() + static_cast<long>(digits_from), text.end(),
+                                            [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; });
+        if (!all_digits) {
+            error(location(node), "expected " + what + " for '" + list_key + "', got '" + text + "'");
+            return std::nullopt;
+        }
+        const int number = std::stoi(text);
+        const int magnitude = std::abs(number);
+        if (magnitude == 0) {
+            error(location(node), "pole numbers start at 1, got " + text);
+            return std::nullopt;
+        }
+        const int pole_count = static_cast<int>(actuator_.poles.size());
+        if (!poles_complete_) return std::nullopt;
+        if (magnitude > pole_count) {
+            error(location(node), owner + " names pole " + std::to_string(magnitude) + ", but the spec has " +
+                                      std::to_string(pole_count) + (pole_count == 1 ? " pole" : " poles"));
+            return std::nullopt;
+        }
+        return number;
+    }
+
+    // Every name in a spec ends up as a C++ name in the generated code.
+    bool check_identifier(const std::string& name, const SourceLocation& where) {
+        if (!is_identifier(name)) {
+            error(where, "'" + name + "' is not a valid name");
+            return false;
+        }
+        if (is_cpp_keyword(name)) {
+            error(where, "'" + name + "' is a C++ keyword and cannot be a name");
+            return false;
+        }
+        return true;
+    }
+
+    // A parameter or dof name: `what` is "parameter" or "dof".
+    bool check_name(const std::string& name, const SourceLocation& where, const std::string& what) {
+        if (!check_identifier(name, where)) return false;
+        if (is_reserved_name(name)) {
+            error(where, what + " '" + name + "' would shadow the built-in '" + name + "'");
+            return false;
+        }
+        return true;
+    }
+
+    // ---- the spec, key by key ------------------------------------------
+
+    void read_spec(const YAML::Node& root) {
+        const Fields top = read_fields(root, "spec", top_level_keys);
+        const SourceLocation root_where = location(root);
+        require(top, "name", "spec", root_where);
+        require(top, "dofs", "spec", root_where);
+        require(top, "poles", "spec", root_where);
+
+        if (const Field* f = top.find("name")) read_name(*f);
+        if (const Field* f = top.find("title"))
+            if (auto title = read_string(*f)) actuator_.title = *title;
+
+        constant_scope_.values = builtin_constants();
+        constant_scope_.unavailable["theta"] = "theta is a pole's angle: only gap, area and turns can use it";
+
+        // Dof names first: parameters must not shadow them, while dof
+        // nominals may use parameters.
+        std::optional<YAML::Node> dofs;
+        if (const Field* f = top.find("dofs")) {
+            dofs = read_list(*f);
+            if (dofs && dofs->size() == 0) error(location(*f), "'dofs' is empty: the actuator needs at least one dof");
+        }
+        std::vector<DofEntry> dof_entries;
+        if (dofs) dof_entries = read_dof_names(*dofs);
+
+        if (const Field* f = top.find("parameters")) read_parameters(*f);
+
+        read_dof_details(dof_entries);
+
+        pole_scope_ = constant_scope_;
+        for (const auto& dof : actuator_.dofs) {
+            pole_scope_.values[dof.name] = dof.symbol;
+            pole_scope_.unavailable.erase(dof.name);
+        }
+        pole_scope_.unavailable.erase("theta");
+
+        if (const Field* f = top.find("pole_defaults")) read_pole_defaults(*f);
+        if (const Field* f = top.find("poles")) {
+            read_poles(*f);
+        } else {
+            poles_complete_ = false;
+            gaps_complete_ = false;
+        }
+
+        const Field* iron = top.find("iron");
+        if (iron) read_iron(*iron);  // before circuits: they inherit its back_iron and journal
+        read_circuits(top.find("circuits"), top.find("poles"));
+        read_coils(top.find("coils"));
+        if (dofs) check_dofs_used();
+    }
+
+    void read_name(const Field& field) {
+        const auto name = read_string(field);
+        if (!name) return;
+        if (check_identifier(*name, location(field))) actuator_.name = *name;
+    }
+
+    // A map entry of `dofs`, kept for the second pass.
+    struct DofEntry {
+        Fields fields;
+        std::optional<std::size_t> dof_index;  // into Actuator::dofs, if the name was valid
+    };
+
+    // Pass one over `dofs`: names and symbols, so that parameters can be
+    // checked against them.
+    std::vector<DofEntry> read_dof_names(const YAML::Node& dofs) {
+        std::vector<DofEntry> entries;
+        std::set<std::string> seen;
+        for (const auto& entry : dofs) {
+            // Nodes are bound once, never assigned: yaml-cpp's assignment
+            // overwrites the node referred to.
+            std::optional<YAML::Node> name_node;
+            if (entry.IsScalar()) {
+                name_node.emplace(static_cast<const YAML::Node&>(entry));
+            } else if (entry.IsMap()) {
+                entries.push_back(DofEntry{read_fields(entry, "dof", dof_keys), std::nullopt});
+                const Field* name = entries.back().fields.find("name");
+                if (name == nullptr) {
+                    require(entries.back().fields, "name", "dof", location(entry));
+                    continue;
+                }
+                if (!name->value.IsScalar()) {
+                    error(location(*name), "expected a string for 'name', got " + kind_of(name->value));
+                    continue;
+                }
+                name_node.emplace(name->value);
+            } else {
+                error(location(entry), "expected a dof name or map for each entry of 'dofs', got " + kind_of(entry));
+                continue;
+            }
+            const std::string name = name_node->Scalar();
+            const SourceLocation where = location(*name_node);
+            if (!check_name(name, where, "dof")) continue;
+            if (!seen.insert(name).second) {
+                error(where, "duplicate dof '" + name + "'");
+                continue;
+            }
+            ir::Dof dof;
+            dof.name = name;
+            dof.symbol = GiNaC::realsymbol(name);
+            dof.nominal = 0;
+            dof.where = location(entry);
+            if (entry.IsMap()) entries.back().dof_index = actuator_.dofs.size();
+            actuator_.dofs.push_back(dof);
+            constant_scope_.unavailable[name] = "this value must be constant, and '" + name + "' is a dof";
+        }
+        return entries;
+    }
+
+    // Pass two: nominal values and kinds, which may use parameters.
+    void read_dof_details(const std::vector<DofEntry>& entries) {
+        for (const auto& entry : entries) {
+            const Fields& fields = entry.fields;
+            ir::Dof* dof = entry.dof_index ? &actuator_.dofs[*entry.dof_index] : nullptr;
+            if (const Field* f = fields.find("nominal")) {
+                const auto nominal = read_constant(*f);
+                if (nominal && dof) dof->nominal = *nominal;
+            }
+            if (const Field* f = fields.find("kind")) {
+                const auto kind = read_string(*f);
+                if (!kind) continue;
+                if (*kind == "translation") {
+                    if (dof) dof->kind = ir::DofKind::translation;
+                } else if (*kind == "rotation") {
+                    if (dof) dof->kind = ir::DofKind::rotation;
+                } else {
+                    error(location(*f), "expected 'translation' or 'rotation' for 'kind', got '" + *kind + "'");
+                }
+            }
+        }
+    }
+
+    void read_parameters(const Field& field) {
+        const auto map = read_map(field);
+        if (!map) return;
+        std::vector<std::string> names_in_order;
+        for (const auto& entry : *map)
+            if (entry.first.IsScalar()) names_in_order.push_back(entry.first.Scalar());
+
+        std::set<std::string> defined;
+        std::size_t index = 0;
+        for (const auto& entry : *map) {
+            const YAML::Node& key = entry.first;
+            if (!key.IsScalar()) {
+                error(location(key), "expected a parameter name, got " + kind_of(key));
+                continue;
+            }
+            const std::string name = key.Scalar();
+            const SourceLocation where = location(key);
+            ++index;
+            if (!check_name(name, where, "parameter")) continue;
+            if (!defined.insert(name).second) {
+                error(where, "duplicate parameter '" + name + "'");
+                continue;
+            }
+            if (std::any_of(actuator_.dofs.begin(), actuator_.dofs.end(), [&](const ir::Dof& d) { return d.name == name; })) {
+                error(where, "parameter '" + name + "' would shadow dof '" + name + "'");
+                continue;
+            }
+
+            // A name defined further down is known to exist; saying so beats
+            // "undefined name".
+            NameScope scope = constant_scope_;
+            for (std::size_t later = index; later < names_in_order.size(); ++later)
+                if (scope.values.count(names_in_order[later]) == 0)
+                    scope.unavailable.emplace(names_in_order[later],
+                                              "parameter '" + names_in_order[later] + "' is defined after this one");
+            scope.unavailable[name] = "a parameter cannot use itself";
+
+            const Field value_field{name, key, entry.second};
+            std::optional<ex> value;
+            if (const auto text = read_expression_text(value_field)) value = evaluate(*text, scope);
+            if (!value) {
+                constant_scope_.broken.insert(name);
+                continue;
+            }
+            constant_scope_.values[name] = *value;
+            actuator_.parameters.push_back(ir::Parameter{name, *value, entry.second.Scalar(), where});
+        }
+    }
+
+    void read_pole_defaults(const Field& field) {
+        const auto map = read_map(field);
+        if (!map) return;
+        const Fields fields = read_fields(*map, "pole_defaults", pole_default_keys);
+        for (const auto& f : fields.all()) {
+            if (auto text = read_expression_text(f))
+                pole_defaults_.emplace(f.key, *text);
+            else
+                unusable_defaults_.insert(f.key);
+        }
+    }
+
+    // The pole's own key, else the default; nullopt if neither exists or it
+    // is not an expression (reported).
+    std::optional<ExpressionText> pole_key(const Fields& fields, const std::string& key) {
+        if (const Field* f = fields.find(key)) return read_expression_text(*f);
+        if (const auto it = pole_defaults_.find(key); it != pole_defaults_.end()) return it->second;
+        return std::nullopt;
+    }
+
+    // gap, area and turns that neither the pole nor pole_defaults give.
+    void report_missing_keys(const Fields& fields, const SourceLocation& where, const std::string& owner) {
+        for (const char* key : {"gap", "area", "turns"})
+            if (!fields.given_or_misspelt(key) && pole_defaults_.count(key) == 0 && unusable_defaults_.count(key) == 0)
+                error(where, owner + " has no '" + key + "' (give it here or in pole_defaults)");
+    }
+
+    PoleKeys read_pole_keys(const Fields& fields) {
+        return PoleKeys{pole_key(fields, "gap"), pole_key(fields, "area"), pole_key(fields, "turns")};
+    }
+
+    void read_poles(const Field& field) {
+        const auto list = read_list(field);
+        if (!list) {
+            poles_complete_ = false;
+            gaps_complete_ = false;
+            return;
+        }
+        if (list->size() == 0) {
+            error(location(field), "'poles' is empty: the actuator needs at least one pole");
+            poles_complete_ = false;
+            return;
+        }
+        for (const auto& entry : *list) {
+            if (!entry.IsMap()) {
+                error(location(entry), "expected a pole map or a ring for each entry of 'poles', got " + kind_of(entry));
+                poles_complete_ = false;
+                gaps_complete_ = false;
+                continue;
+            }
+            const Fields fields = read_fields(entry, "pole", pole_keys);
+            if (const Field* ring = fields.find("ring")) {
+                for (const auto& f : fields.all())
+                    if (f.key != "ring") error(location(f.key_node), "'" + f.key + "' must go inside 'ring'");
+                read_ring(*ring, location(entry));
+            } else {
+                read_single_pole(fields, location(entry));
+            }
+        }
+    }
+
+    void read_single_pole(const Fields& fields, const SourceLocation& where) {
+        const int number = static_cast<int>(actuator_.poles.size()) + 1;
+        std::string label;
+        if (const Field* f = fields.find("label"))
+            if (auto text = read_string(*f)) label = *text;
+
+        std::optional<ex> angle;
+        bool angle_failed = false;
+        const bool has_angle = fields.find("angle") != nullptr || pole_defaults_.count("angle") != 0 ||
+                               unusable_defaults_.count("angle") != 0;
+        if (const auto text = pole_key(fields, "angle")) angle = evaluate(*text, constant_scope_);
+        if (has_angle && !angle) angle_failed = true;
+
+        report_missing_keys(fields, where, "pole " + std::to_string(number));
+        add_pole(label, angle, angle_failed, read_pole_keys(fields), where);
+    }
+
+    void read_ring(const Field& field, const SourceLocation& where) {
+        const auto map = read_map(field);
+        if (!map) {
+            poles_complete_ = false;
+            gaps_complete_ = false;
+            return;
+        }
+        const Fields fields = read_fields(*map, "ring", ring_keys);
+        require(fields, "count", "ring", where);
+
+        std::optional<long> count;
+        if (const Field* f = fields.find("count")) {
+            if (const auto value = read_constant(*f)) {
+                if (GiNaC::is_a<GiNaC::numeric>(*value) && GiNaC::ex_to<GiNaC::numeric>(*value).is_pos_integer()) {
+                    const auto& n = GiNaC::ex_to<GiNaC::numeric>(*value);
+                    if (n > max_ring_count)
+                        error(location(*f), "ring count must be at most " + std::to_string(max_ring_count));
+                    else
+                        count = n.to_long();
+                } else {
+                    error(location(*f), "ring count must be a positive integer");
+                }
+            }
+        }
+
+        // A ring's angles are its own: pole_defaults' angle does not apply.
+        ex first_angle = 0;
+        bool angle_failed = false;
+        if (const Field* f = fields.find("first_angle")) {
+            if (const auto value = read_constant(*f))
+                first_angle = *value;
+            else
+                angle_failed = true;
+        }
+
+        const PoleKeys keys = read_pole_keys(fields);
+        const long first = static_cast<long>(actuator_.poles.size()) + 1;
+        report_missing_keys(fields, where,
+                            count ? fmt::format("ring of poles {} to {}", first, first + *count - 1) : "ring");
+        if (!count) {
+            poles_complete_ = false;
+            gaps_complete_ = false;
+            return;
+        }
+        for (long k = 0; k < *count; ++k) {
+            const ex angle = first_angle + 2 * GiNaC::Pi * GiNaC::numeric(k, *count);
+            add_pole("", angle, angle_failed, keys, where);
+        }
+    }
+
+    void add_pole(const std::string& label, const std::optional<ex>& angle, bool angle_failed, const PoleKeys& keys,
+                  const SourceLocation& where) {
+        ir::Pole pole;
+        pole.number = static_cast<int>(actuator_.poles.size()) + 1;
+        pole.label = label;
+        pole.where = where;
+        if (!angle_failed) pole.angle = angle;
+        const std::string owner = "pole " + std::to_string(pole.number);
+
+        NameScope scope = pole_scope_;
+        if (angle_failed)
+            scope.broken.insert("theta");
+        else if (angle)
+            scope.values["theta"] = *angle;
+        else
+            scope.unavailable["theta"] = "this pole has no angle";
+
+        bool gap_ok = false;
+        if (keys.gap) {
+            pole.gap_source = keys.gap->text;
+            pole.gap_where = keys.gap->where;
+            if (const auto gap = evaluate(*keys.gap, scope)) {
+                pole.gap = *gap;
+                gap_ok = true;
+                if (depends_on_dof(*gap)) {
+                    check_positive(at_nominal(*gap), keys.gap->where, owner, "gap", "m", " at the nominal position");
+                } else {
+                    error(keys.gap->where, "gap of " + owner + " depends on no dof: it can produce no force");
+                }
+            }
+        }
+        if (!gap_ok) gaps_complete_ = false;
+
+        if (keys.area)
+            if (const auto area = read_pole_constant(*keys.area, scope, owner, "area")) {
+                pole.area = *area;
+                check_positive(*area, keys.area->where, owner, "area", "m^2");
+            }
+        if (keys.turns)
+            if (const auto turns = read_pole_constant(*keys.turns, scope, owner, "turns")) {
+                pole.turns = *turns;
+                const auto number = real_value(*turns);
+                if (!number)
+                    error(keys.turns->where, "turns of " + owner + " are not a real number");
+                else if (*number <= 0)
+                    error(keys.turns->where, owner + " has non-positive turns (" + format_g(*number) + ")");
+            }
+        actuator_.poles.push_back(std::move(pole));
+    }
+
+    // Area and turns may be written with the dofs in scope (so that the
+    // message below can say why they are wrong) but must not use them.
+    std::optional<ex> read_pole_constant(const ExpressionText& text, const NameScope& scope, const std::string& owner,
+                                         const std::string& key) {
+        const auto value = evaluate(text, scope);
+        if (!value) return std::nullopt;
+        if (depends_on_dof(*value)) {
+            error(text.where, key + " of " + owner + " must not depend on the position");
+            return std::nullopt;
+        }
+        return value;
+    }
+
+    [[nodiscard]] bool depends_on_dof(const ex& e) const {
+        return std::any_of(actuator_.dofs.begin(), actuator_.dofs.end(), [&](const ir::Dof& d) { return e.has(d.symbol); });
+    }
+
+    [[nodiscard]] ex at_nominal(const ex& e) const {
+        GiNaC::exmap nominal;
+        for (const auto& dof : actuator_.dofs) nominal[dof.symbol] = dof.nominal;
+        return e.subs(nominal);
+    }
+
+    // ---- iron, circuits, coils -------------------------------------------
+
+    std::optional<IronPathSpec> read_iron_path_spec(const Field& field) {
+        const auto map = read_map(field);
+        if (!map) return std::nullopt;
+        IronPathSpec spec;
+        spec.which = field.key;
+        spec.where = location(field);
+        const Fields fields = read_fields(*map, field.key, iron_path_keys);
+        require(fields, "area", field.key, spec.where);
+        if (const Field* f = fields.find("area")) spec.area = *f;
+        if (const Field* f = fields.find("length")) spec.length = *f;
+        if (!spec.area) return std::nullopt;
+        return spec;
+    }
+
+    void read_iron(const Field& field) {
+        const auto map = read_map(field);
+        if (!map) return;
+        actuator_.iron.where = location(field);
+        const Fields fields = read_fields(*map, "iron", iron_keys);
+        if (const Field* f = fields.find("saturation")) {
+            if (const auto saturation = read_constant(*f)) {
+                actuator_.iron.saturation = *saturation;
+                check_positive(*saturation, location(*f), "iron", "saturation", "T");
+            }
+        }
+        for (const char* which : {"back_iron", "journal"})
+            if (const Field* f = fields.find(which))
+                if (auto spec = read_iron_path_spec(*f)) iron_paths_.push_back(std::move(*spec));
+    }
+
+    // One value per segment: a single expression is shared by all of them.
+    std::optional<std::vector<ex>> read_segment_values(const Field& field, const std::string& which,
+                                                       std::size_t segments, bool lists_allowed,
+                                                       const std::string& unit) {
+        const std::string quantity = field.key == "area" ? "area" : "length";
+        const auto evaluate_one = [&](const YAML::Node& node) -> std::optional<ex> {
+            const auto value = evaluate(expression_text_of(node), constant_scope_);
+            if (value) check_positive(*value, location(node), which, quantity, unit);
+            return value;
+        };
+        if (field.value.IsScalar()) {
+            const auto value = evaluate_one(field.value);
+            if (!value) return std::nullopt;
+            return std::vector<ex>(segments, *value);
+        }
+        if (!field.value.IsSequence()) {
+            error(location(field),
+                  "expected a number, expression or list for '" + field.key + "', got " + kind_of(field.value));
+            return std::nullopt;
+        }
+        if (!lists_allowed) {
+            error(location(field), "a list of " + which + " " + quantity +
+                                       "s needs a single circuit; with several, give each circuit its own " + which);
+            return std::nullopt;
+        }
+        if (field.value.size() != segments) {
+            error(location(field), which + " lists " + std::to_string(field.value.size()) + " " + quantity +
+                                       "s, but the circuit has " + std::to_string(segments) +
+                                       (segments == 1 ? " segment" : " segments"));
+            return std::nullopt;
+        }
+        std::vector<ex> values;
+        bool ok = true;
+        for (const auto& element : field.value) {
+            if (!element.IsScalar()) {
+                error(location(element),
+                      "expected a number or expression for '" + field.key + "', got " + kind_of(element));
+                ok = false;
+                continue;
+            }
+            if (const auto value = evaluate_one(element))
+                values.push_back(*value);
+            else
+                ok = false;
+        }
+        if (!ok) return std::nullopt;
+        return values;
+    }
+
+    std::optional<ir::IronPath> build_iron_path(const IronPathSpec& spec, const ir::Circuit& circuit, bool lists_allowed) {
+        const std::size_t segments = circuit.segment_count();
+        ir::IronPath path;
+        path.where = spec.where;
+        const auto areas = read_segment_values(*spec.area, spec.which, segments, lists_allowed, "m^2");
+        std::optional<std::vector<ex>> lengths = std::vector<ex>(segments, ex(1));
+        if (spec.length) lengths = read_segment_values(*spec.length, spec.which, segments, lists_allowed, "m");
+        if (!areas || !lengths) return std::nullopt;
+        path.areas = *areas;
+        path.lengths = *lengths;
+        return path;
+    }
+
+    struct CircuitEntry {
+        ir::Circuit circuit;
+        std::vector<SourceLocation> pole_where;  // of each entry of circuit.poles
+        std::optional<IronPathSpec> back_iron;
+        std::optional<IronPathSpec> journal;
+    };
+
+    void read_circuits(const Field* field, const Field* poles_field) {
+        std::vector<CircuitEntry> entries;
+        SourceLocation circuits_where = poles_field ? location(*poles_field) : SourceLocation{file_, 1, 1};
+        if (field == nullptr) {
+            CircuitEntry all;
+            for (int i = 0; i < static_cast<int>(actuator_.poles.size()); ++i) {
+                all.circuit.poles.push_back(i);
+                all.pole_where.push_back(actuator_.poles[i].where);
+            }
+            all.circuit.where = circuits_where;
+            entries.push_back(std::move(all));
+        } else {
+            circuits_where = location(*field);
+            const auto list = read_list(*field);
+            if (!list) return;
+            const std::size_t errors_before = diagnostics_.size();
+            for (const auto& entry : *list) {
+                if (auto circuit = read_circuit(entry)) entries.push_back(std::move(*circuit));
+            }
+            // With a pole number rejected, "pole 4 is in no circuit" and the
+            // like would only echo that error.
+            if (diagnostics_.size() != errors_before) return;
+        }
+        if (!poles_complete_) return;
+
+        std::vector<int> circuit_of(actuator_.poles.size(), -1);
+        for (std::size_t c = 0; c < entries.size(); ++c) {
+            const auto& poles = entries[c].circuit.poles;
+            for (std::size_t i = 0; i < poles.size(); ++i) {
+                if (circuit_of[poles[i]] >= 0)
+                    error(entries[c].pole_where[i], "pole " + std::to_string(poles[i] + 1) + " is in two circuits");
+                circuit_of[poles[i]] = static_cast<int>(c);
+            }
+        }
+        if (field != nullptr && field->value.IsSequence())
+            for (std::size_t p = 0; p < circuit_of.size(); ++p)
+                if (circuit_of[p] < 0) error(circuits_where, "pole " + std::to_string(p + 1) + " is in no circuit");
+
+        for (auto& entry : entries) {
+            const ir::Circuit& circuit = entry.circuit;
+            if (circuit.poles.size() == 1)
+                error(circuit.where, "circuit of one pole: its flux has no return path");
+            for (const std::string which : {"back_iron", "journal"}) {
+                const IronPathSpec* spec = which == "back_iron" ? (entry.back_iron ? &*entry.back_iron : nullptr)
+                                                                : (entry.journal ? &*entry.journal : nullptr);
+                bool lists_allowed = true;
+                if (spec == nullptr) {
+                    for (const auto& shared : iron_paths_)
+                        if (shared.which == which) spec = &shared;
+                    lists_allowed = entries.size() == 1;
+                }
+                if (spec == nullptr || circuit.poles.empty()) continue;
+                auto path = build_iron_path(*spec, circuit, lists_allowed);
+                (which == "back_iron" ? entry.circuit.back_iron : entry.circuit.journal) = std::move(path);
+            }
+            actuator_.circuits.push_back(std::move(entry.circuit));
+        }
+    }
+
+    std::optional<CircuitEntry> read_circuit(const YAML::Node& entry) {
+        CircuitEntry result;
+        result.circuit.where = location(entry);
+        std::optional<YAML::Node> poles;
+        if (entry.IsSequence()) {
+            poles.emplace(entry);
+        } else if (entry.IsMap()) {
+            const Fields fields = read_fields(entry, "circuit", circuit_keys);
+            require(fields, "poles", "circuit", result.circuit.where);
+            if (const Field* f = fields.find("back_iron")) result.back_iron = read_iron_path_spec(*f);
+            if (const Field* f = fields.find("journal")) result.journal = read_iron_path_spec(*f);
+            const Field* f = fields.find("poles");
+            if (f == nullptr) return std::nullopt;
+            const auto list = read_list(*f);
+            if (!list) return std::nullopt;
+            poles.emplace(*list);
+        } else {
+            error(result.circuit.where,
+                  "expected a list of pole numbers or a circuit map for each entry of 'circuits', got " + kind_of(entry));
+            return std::nullopt;
+        }
+        if (poles->size() == 0) {
+            error(result.circuit.where, "empty circuit");
+            return std::nullopt;
+        }
+        std::set<int> in_this_circuit;
+        for (const auto& element : *poles) {
+            const auto number = read_pole_number(element, "circuits", "circuit", false);
+            if (!number) continue;
+            if (!in_this_circuit.insert(*number).second) {
+                error(location(element), "pole " + std::to_string(*number) + " is twice in one circuit");
+                continue;
+            }
+            result.circuit.poles.push_back(*number - 1);
+            result.pole_where.push_back(location(element));
+        }
+        return result;
+    }
+
+    void read_coils(const Field* field) {
+        ir::Coils& coils = actuator_.coils;
+        std::vector<bool> in_a_set(actuator_.poles.size(), false);
+        if (field != nullptr) {
+            if (const auto map = read_map(*field)) {
+                const Fields fields = read_fields(*map, "coils", coils_keys);
+                if (const Field* f = fields.find("sets")) read_coil_sets(*f, in_a_set);
+                if (const Field* f = fields.find("failed")) read_failed(*f);
+                if (const Field* f = fields.find("null_space")) {
+                    if (const auto policy = read_string(*f)) {
+                        if (*policy == "remove")
+                            coils.null_space = ir::NullSpacePolicy::remove;
+                        else if (*policy == "keep")
+                            coils.null_space = ir::NullSpacePolicy::keep;
+                        else
+                            error(location(*f), "expected 'remove' or 'keep' for 'null_space', got '" + *policy + "'");
+                    }
+                }
+            }
+        }
+        // Every pole has a coil; one that no set names is driven on its own.
+        for (std::size_t p = 0; p < actuator_.poles.size(); ++p) {
+            if (in_a_set[p]) continue;
+            ir::CoilSet single;
+            single.members.push_back({static_cast<int>(p), 1});
+            single.where = actuator_.poles[p].where;
+            coils.sets.push_back(std::move(single));
+        }
+    }
+
+    void read_coil_sets(const Field& field, std::vector<bool>& in_a_set) {
+        const auto list = read_list(field);
+        if (!list) return;
+        for (const auto& entry : *list) {
+            ir::CoilSet set;
+            set.where = location(entry);
+            if (!entry.IsSequence()) {
+                error(set.where, "expected a list of pole numbers for each coil set, got " + kind_of(entry));
+                continue;
+            }
+            if (entry.size() == 0) {
+                error(set.where, "empty coil set");
+                continue;
+            }
+            std::set<int> in_this_set;
+            for (const auto& element : entry) {
+                const auto number = read_pole_number(element, "sets", "coil set", true);
+                if (!number) continue;
+                const int pole = std::abs(*number) - 1;
+                if (!in_this_set.insert(pole).second) {
+                    error(location(element), "pole " + std::to_string(pole + 1) + " is twice in one coil set");
+                    continue;
+                }
+                if (in_a_set[pole]) {
+                    error(location(element), "pole " + std::to_string(pole + 1) + " is in two coil sets");
+                    continue;
+                }
+                in_a_set[pole] = true;
+                set.members.push_back({pole, *number < 0 ? -1 : 1});
+            }
+            if (!set.members.empty()) actuator_.coils.sets.push_back(std::move(set));
+        }
+    }
+
+    void read_failed(const Field& field) {
+        const auto list = read_list(field);
+        if (!list) return;
+        for (const auto& element : *list) {
+            const auto number = read_pole_number(element, "failed", "'failed'", false);
+            if (!number) continue;
+            const int pole = *number - 1;
+            auto& failed = actuator_.coils.failed_poles;
+            if (std::find(failed.begin(), failed.end(), pole) != failed.end()) {
+                error(location(element), "pole " + std::to_string(*number) + " is listed twice in 'failed'");
+                continue;
+            }
+            failed.push_back(pole);
+            actuator_.coils.failed_where.push_back(location(element));
+        }
+    }
+
+    void check_dofs_used() {
+        if (!gaps_complete_) return;  // the dof may be in the gap that failed
+        for (const auto& dof : actuator_.dofs) {
+            const bool used = std::any_of(actuator_.poles.begin(), actuator_.poles.end(),
+                                          [&](const ir::Pole& pole) { return pole.gap.has(dof.symbol); });
+            if (!used) error(dof.where, "dof '" + dof.name + "' does not appear in any pole's gap");
+        }
+    }
+};
+
+}  // namespace
+
+ir::Actuator read_spec_text(const std::string& text, const std::string& file_name) {
+    return SpecReader(text, file_name).read();
+}
+
+ir::Actuator read_spec_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in || std::filesystem::is_directory(path)) throw SpecError(SourceLocation{path, 0, 0}, "cannot read spec file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) throw SpecError(SourceLocation{path, 0, 0}, "cannot read spec file");
+    return read_spec_text(text.str(), path);
+}
+
+}  // namespace ambc::spec

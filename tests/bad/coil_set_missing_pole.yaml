@@ -1,0 +1,9 @@
+# expect: 9:11: error: coil set names pole 9, but the spec has 8 poles
+name: bad
+dofs: [x, y]
+poles:
+  - ring: {count: 8, gap: 1.0e-3 - x*cos(theta) - y*sin(theta), area: 1.0e-4, turns: 100}
+coils:
+  sets:
+    - [1, -2]
+    - [3, -9]
