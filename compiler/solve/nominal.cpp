@@ -1,0 +1,132 @@
+#include "solve/nominal.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace ambc::solve {
+
+namespace {
+
+using GiNaC::ex;
+
+Eigen::VectorXd to_double_vector(const std::vector<ex>& exact, const GiNaC::exmap& at) {
+    Eigen::VectorXd v(static_cast<Eigen::Index>(exact.size()));
+    for (std::size_t i = 0; i < exact.size(); ++i) v(static_cast<Eigen::Index>(i)) = solve::to_double(exact[i].subs(at));
+    return v;
+}
+
+// Products of correctly rounded factors leave round-off (~1e-20) where the
+// exact entry is zero; that noise would print as data. Entries this far below
+// the matrix's largest carry no physical meaning.
+void clear_roundoff(Eigen::MatrixXd& m) {
+    const double scale = m.cwiseAbs().maxCoeff();
+    for (Eigen::Index i = 0; i < m.size(); ++i)
+        if (std::abs(m.data()[i]) <= 1e-13 * scale) m.data()[i] = 0.0;
+}
+
+}  // namespace
+
+double to_double(const GiNaC::ex& exact) {
+    const long saved = GiNaC::Digits;
+    GiNaC::Digits = 30;
+    const ex value = GiNaC::evalf(exact);
+    GiNaC::Digits = saved;
+    if (!GiNaC::is_a<GiNaC::numeric>(value) || !GiNaC::ex_to<GiNaC::numeric>(value).is_real())
+        throw std::logic_error("not a real number after substitution: " + [&] {
+            std::ostringstream s;
+            s << exact;
+            return s.str();
+        }());
+    return GiNaC::ex_to<GiNaC::numeric>(value).to_double();
+}
+
+Eigen::MatrixXd to_double(const GiNaC::matrix& exact, const GiNaC::exmap& at) {
+    Eigen::MatrixXd m(exact.rows(), exact.cols());
+    for (unsigned r = 0; r < exact.rows(); ++r)
+        for (unsigned c = 0; c < exact.cols(); ++c) m(r, c) = to_double(exact(r, c).subs(at));
+    return m;
+}
+
+NominalModel evaluate_nominal(const model::MagneticModel& model) {
+    // Numbers only: the per-pole values (gaps, their first and second position
+    // derivatives, areas, turns) are evaluated exactly once each, and V, its
+    // position derivatives and the X_j follow from the closed form of the
+    // circuit in double arithmetic. Evaluating the n^2 symbolic entries of
+    // V(q) instead costs O(n^3) symbolic work: 2 s at 32 poles against
+    // milliseconds this way.
+    NominalModel nominal;
+    const auto& at = model.nominal;
+    const auto& actuator = model.actuator;
+    const auto n = static_cast<Eigen::Index>(model.pole_count);
+    const auto p = model.dof_count;
+    const double mu0 = to_double(4 * GiNaC::Pi / GiNaC::numeric(10000000));
+
+    nominal.gaps = to_double_vector(model.gaps, at);
+    Eigen::VectorXd area(n), turns(n);
+    for (Eigen::Index j = 0; j < n; ++j) {
+        area(j) = to_double(actuator.poles[static_cast<std::size_t>(j)].area);
+        turns(j) = to_double(actuator.poles[static_cast<std::size_t>(j)].turns);
+    }
+    std::vector<Eigen::VectorXd> dg(p);                                        // dg/dq_k
+    std::vector<std::vector<Eigen::VectorXd>> ddg(p, std::vector<Eigen::VectorXd>(p));  // d2g/dq_j dq_k
+    for (std::size_t k = 0; k < p; ++k) {
+        dg[k] = to_double_vector(model.gap_gradient[k], at);
+        const auto& qk = GiNaC::ex_to<GiNaC::symbol>(model.position[k]);
+        for (std::size_t j = 0; j < p; ++j) {
+            std::vector<ex> second;
+            for (const auto& e : model.gap_gradient[j]) second.push_back(e.diff(qk));
+            ddg[j][k] = to_double_vector(second, at);
+        }
+    }
+    nominal.K = to_double(model.coils.K, {});
+
+    // B_j = mu0/g_j (N_j I_j - u), u = sum P_k N_k I_k / S, P_k = A_k/g_k, S = sum P_k
+    // (see model/magnetic_model.hpp), and its derivative along dq_k.
+    const Eigen::VectorXd& g = nominal.gaps;
+    nominal.V = Eigen::MatrixXd::Zero(n, n);
+    std::vector<Eigen::MatrixXd> dV(p, Eigen::MatrixXd::Zero(n, n));
+    for (const auto& circuit : actuator.circuits) {
+        double s = 0;
+        std::vector<double> ds(p, 0.0);
+        for (int k : circuit.poles) {
+            s += area(k) / g(k);
+            for (std::size_t l = 0; l < p; ++l) ds[l] -= area(k) * dg[l](k) / (g(k) * g(k));
+        }
+        for (int j : circuit.poles) {
+            for (int k : circuit.poles) {
+                const double pk = area(k) / g(k);
+                const double share = pk * turns(k) / s;
+                const double own = (j == k ? turns(j) : 0.0) - share;
+                nominal.V(j, k) = mu0 / g(j) * own;
+                for (std::size_t l = 0; l < p; ++l) {
+                    const double dpk = -area(k) * dg[l](k) / (g(k) * g(k));
+                    const double dshare = turns(k) * (dpk * s - pk * ds[l]) / (s * s);
+                    dV[l](j, k) = mu0 * (-dg[l](j) / (g(j) * g(j)) * own - dshare / g(j));
+                }
+            }
+        }
+    }
+
+    const Eigen::MatrixXd vk = nominal.V * nominal.K;
+    for (std::size_t j = 0; j < p; ++j) {
+        const Eigen::VectorXd d = (dg[j].array() * area.array() / (2 * mu0)).matrix();  // D_j (eq 13)
+        nominal.energy_gradient.push_back(d);
+        Eigen::MatrixXd x = -(vk.transpose() * d.asDiagonal() * vk);
+        clear_roundoff(x);
+        nominal.X.push_back(x);
+        std::vector<Eigen::MatrixXd> derivatives;
+        for (std::size_t k = 0; k < p; ++k) {
+            const Eigen::VectorXd dd = (ddg[j][k].array() * area.array() / (2 * mu0)).matrix();
+            const Eigen::MatrixXd dvk = dV[k] * nominal.K;
+            const Eigen::MatrixXd half = dvk.transpose() * d.asDiagonal() * vk;
+            Eigen::MatrixXd dx = -(half + half.transpose() + vk.transpose() * dd.asDiagonal() * vk);
+            clear_roundoff(dx);
+            derivatives.push_back(dx);
+        }
+        nominal.dX.push_back(std::move(derivatives));
+    }
+    return nominal;
+}
+
+}  // namespace ambc::solve

@@ -1,0 +1,32 @@
+// The model's numbers at the nominal rotor position: what reports print, what
+// the header stores as constexpr data, and where later solvers start.
+#pragma once
+
+#include <Eigen/Dense>
+#include <ginac/ginac.h>
+
+#include <vector>
+
+#include "model/magnetic_model.hpp"
+
+namespace ambc::solve {
+
+struct NominalModel {
+    Eigen::VectorXd gaps;  // n
+    Eigen::MatrixXd V;     // n x n: B = V I for the full vector of pole currents (eq 9)
+    Eigen::MatrixXd K;     // n x m: I = K Î (eq 15)
+    std::vector<Eigen::VectorXd> energy_gradient;  // [dof] diagonal of D_j (eq 13)
+    std::vector<Eigen::MatrixXd> X;                // [dof] m x m (eq 16)
+    std::vector<std::vector<Eigen::MatrixXd>> dX;  // [j][k] ∂X_j/∂q_k: what stiffness needs
+};
+
+// Exact expression -> nearest double, through 30-digit arithmetic so that the
+// last bit does not depend on the order GiNaC happens to evaluate terms in.
+double to_double(const GiNaC::ex& exact);
+
+// Substitutes the nominal position and converts every entry.
+Eigen::MatrixXd to_double(const GiNaC::matrix& exact, const GiNaC::exmap& at);
+
+NominalModel evaluate_nominal(const model::MagneticModel& model);
+
+}  // namespace ambc::solve
