@@ -1,1 +1,23 @@
 find_package(benchmark REQUIRED)
+
+# Derivation time against pole count, beside GiNaC's generic inverse of R.
+add_executable(bench_derivation bench_derivation.cpp)
+target_link_libraries(bench_derivation PRIVATE ambc_compiler benchmark::benchmark_main)
+
+# The generated force() against an Eigen dynamic-size evaluation of the same model.
+set(AMBC_BENCH_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_command(OUTPUT ${AMBC_BENCH_GENERATED}/radial8/radial8.hpp
+  COMMAND $<TARGET_FILE:ambc> compile ${PROJECT_SOURCE_DIR}/specs/radial8.yaml -o ${AMBC_BENCH_GENERATED} > /dev/null
+  DEPENDS ambc ${PROJECT_SOURCE_DIR}/specs/radial8.yaml)
+add_custom_target(bench_generated_headers DEPENDS ${AMBC_BENCH_GENERATED}/radial8/radial8.hpp)
+add_executable(bench_force bench_force.cpp)
+add_dependencies(bench_force bench_generated_headers)
+target_include_directories(bench_force PRIVATE ${AMBC_BENCH_GENERATED})
+target_link_libraries(bench_force PRIVATE ambc::runtime Eigen3::Eigen benchmark::benchmark_main)
+
+# `ambc compile specs/radial8.yaml` end to end, beside spawning /bin/true.
+add_executable(bench_compile bench_compile.cpp)
+add_dependencies(bench_compile ambc)
+target_compile_definitions(bench_compile PRIVATE AMBC_BINARY="$<TARGET_FILE:ambc>"
+                                                 AMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(bench_compile PRIVATE benchmark::benchmark_main)

@@ -9,3 +9,52 @@ target_compile_definitions(ambc_unit_tests PRIVATE
   AMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   AMBC_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 gtest_discover_tests(ambc_unit_tests DISCOVERY_TIMEOUT 60)
+
+set(AMBC_SPECS asymmetric6 radial8 radial8_fail8 radial8_fail678 radial8_alive1235 threedof horseshoe1dof quad4 thrust)
+
+# Golden files: a fresh `ambc compile` of every spec, run as its own process
+# (twice, so run-to-run nondeterminism shows), must equal generated/ byte for
+# byte. `cmake --build build --target update-golden` rewrites generated/.
+add_test(NAME golden_files
+  COMMAND ${CMAKE_COMMAND} -DAMBC=$<TARGET_FILE:ambc> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/golden_check "-DSPECS=${AMBC_SPECS}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/golden_check.cmake)
+set(AMBC_SPEC_PATHS "")
+foreach(spec ${AMBC_SPECS})
+  list(APPEND AMBC_SPEC_PATHS ${PROJECT_SOURCE_DIR}/specs/${spec}.yaml)
+endforeach()
+add_custom_target(update-golden
+  COMMAND $<TARGET_FILE:ambc> compile ${AMBC_SPEC_PATHS} -o ${PROJECT_SOURCE_DIR}/generated
+  DEPENDS ambc
+  COMMENT "Rewriting the golden files in generated/")
+
+# The command line as a user meets it: exit codes, messages, no partial output.
+add_test(NAME cli_behaviour
+  COMMAND ${CMAKE_COMMAND} -DAMBC=$<TARGET_FILE:ambc> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_check
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_check.cmake)
+
+# Round trip: compile every spec at build time, build the headers into a test,
+# and check them against the compiler's own model and against the physics.
+set(AMBC_ROUNDTRIP_DIR ${CMAKE_CURRENT_BINARY_DIR}/roundtrip)
+set(AMBC_ROUNDTRIP_HEADERS "")
+foreach(spec ${AMBC_SPECS})
+  set(header ${AMBC_ROUNDTRIP_DIR}/${spec}/${spec}.hpp)
+  add_custom_command(OUTPUT ${header}
+    COMMAND $<TARGET_FILE:ambc> compile ${PROJECT_SOURCE_DIR}/specs/${spec}.yaml -o ${AMBC_ROUNDTRIP_DIR} > /dev/null
+    DEPENDS ambc ${PROJECT_SOURCE_DIR}/specs/${spec}.yaml
+    COMMENT "ambc compile specs/${spec}.yaml (round trip)")
+  list(APPEND AMBC_ROUNDTRIP_HEADERS ${header})
+endforeach()
+add_custom_target(roundtrip_headers DEPENDS ${AMBC_ROUNDTRIP_HEADERS})
+
+# What a controller build demands of a generated header.
+set(AMBC_GENERATED_CODE_FLAGS -Wall -Wextra -Werror -pedantic -Wshadow -Wconversion -Wdouble-promotion)
+
+add_executable(ambc_roundtrip_tests roundtrip/roundtrip_test.cpp roundtrip/float_variant.cpp)
+add_dependencies(ambc_roundtrip_tests roundtrip_headers)
+target_include_directories(ambc_roundtrip_tests PRIVATE ${AMBC_ROUNDTRIP_DIR})
+target_link_libraries(ambc_roundtrip_tests PRIVATE ambc_compiler ambc::runtime GTest::gtest_main)
+target_compile_definitions(ambc_roundtrip_tests PRIVATE AMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_source_files_properties(roundtrip/float_variant.cpp PROPERTIES COMPILE_OPTIONS "${AMBC_GENERATED_CODE_FLAGS}")
+gtest_discover_tests(ambc_roundtrip_tests DISCOVERY_TIMEOUT 60)

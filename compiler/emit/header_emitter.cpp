@@ -1,0 +1,210 @@
+#include "emit/header_emitter.hpp"
+
+#include <fmt/format.h>
+
+#include <map>
+
+#include "ambc_version.hpp"
+#include "emit/canonical_printer.hpp"
+#include "emit/cxx_codegen.hpp"
+#include "emit/template_renderer.hpp"
+
+namespace ambc::emit {
+
+namespace {
+
+using GiNaC::ex;
+using kainjow::mustache::data;
+
+std::string literal(double value) { return "T(" + cxx_literal(value) + ")"; }
+
+std::string braced_row(const Eigen::VectorXd& row) {
+    std::string s = "{{";
+    for (Eigen::Index i = 0; i < row.size(); ++i) s += (i ? ", " : "") + literal(row(i));
+    return s + "}}";
+}
+
+std::string braced_matrix(const Eigen::MatrixXd& m, const std::string& indent) {
+    std::string s = "{{\n";
+    for (Eigen::Index r = 0; r < m.rows(); ++r)
+        s += indent + "    " + braced_row(m.row(r).transpose()) + (r + 1 < m.rows() ? ",\n" : "\n");
+    return s + indent + "}}";
+}
+
+std::string braced_matrices(const std::vector<Eigen::MatrixXd>& ms, const std::string& indent) {
+    std::string s = "{{\n";
+    for (std::size_t j = 0; j < ms.size(); ++j)
+        s += indent + "    " + braced_matrix(ms[j], indent + "    ") + (j + 1 < ms.size() ? ",\n" : "\n");
+    return s + indent + "}}";
+}
+
+std::string degrees_text(double radians) { return fmt::format("{:g} deg", radians * 180.0 / 3.14159265358979323846); }
+
+// Maps the model's symbols to the C++ that reads them inside a generated function.
+std::map<std::string, std::string> symbol_texts(const model::MagneticModel& model) {
+    std::map<std::string, std::string> names;
+    for (const auto& dof : model.actuator.dofs) names[dof.name] = "position[dof::" + dof.name + "]";
+    for (std::size_t k = 0; k < model.currents.size(); ++k)
+        names[model.currents[k].get_name()] = "currents[" + std::to_string(k) + "]";
+    return names;
+}
+
+bool depends_on_any(const std::vector<Output>& outputs, const std::vector<ex>& symbols) {
+    for (const auto& out : outputs)
+        for (const auto& s : symbols)
+            if (out.value.has(s)) return true;
+    return false;
+}
+
+// One function body: structural zeros are left to the zero-initialised result,
+// and a parameter the outputs never read is marked used (-Wunused-parameter).
+std::string body(const model::MagneticModel& model, std::vector<Output> outputs, bool takes_currents,
+                 bool takes_position) {
+    std::vector<Output> nonzero;
+    for (auto& out : outputs)
+        if (!out.value.is_zero()) nonzero.push_back(std::move(out));
+    std::string text;
+    const std::vector<ex> currents(model.currents.begin(), model.currents.end());
+    if (takes_currents && !depends_on_any(nonzero, currents)) text += "    static_cast<void>(currents);\n";
+    if (takes_position && !depends_on_any(nonzero, model.position)) text += "    static_cast<void>(position);\n";
+    text += emit_straight_line(nonzero, symbol_texts(model));
+    if (!text.empty() && text.back() == '\n') text.pop_back();  // the template supplies the line break
+    return text;
+}
+
+std::string index1(std::size_t i) { return "result[" + std::to_string(i) + "]"; }
+std::string index2(std::size_t i, std::size_t j) { return index1(i) + "[" + std::to_string(j) + "]"; }
+std::string index3(std::size_t i, std::size_t j, std::size_t k) { return index2(i, j) + "[" + std::to_string(k) + "]"; }
+
+data pole_lines(const model::MagneticModel& model, const solve::NominalModel& nominal) {
+    data lines{data::type::list};
+    for (std::size_t j = 0; j < model.pole_count; ++j) {
+        const auto& pole = model.actuator.poles[j];
+        std::string line = fmt::format("{:>2}", pole.number);
+        if (pole.angle) line += fmt::format("  angle {:<9}", degrees_text(solve::to_double(*pole.angle)));
+        line += fmt::format("  area {:g} m^2  turns {:g}  gap {} (nominal {:g} m)", solve::to_double(pole.area),
+                            solve::to_double(pole.turns), canonical_text(pole.gap),
+                            nominal.gaps(static_cast<Eigen::Index>(j)));
+        if (!pole.label.empty()) line += "  [" + pole.label + "]";
+        data d;
+        d.set("line", line);
+        lines.push_back(d);
+    }
+    return lines;
+}
+
+std::string circuits_text(const model::MagneticModel& model) {
+    std::string s;
+    for (const auto& circuit : model.actuator.circuits) {
+        s += s.empty() ? "" : ", ";
+        s += "{";
+        for (std::size_t t = 0; t < circuit.poles.size(); ++t)
+            s += (t ? " " : "") + std::to_string(circuit.poles[t] + 1);
+        s += "}";
+    }
+    return s;
+}
+
+data coil_lines(const model::MagneticModel& model) {
+    data lines{data::type::list};
+    for (const auto& set : model.actuator.coils.sets) {
+        if (set.members.size() < 2) continue;
+        std::string line = "series set:";
+        for (const auto& member : set.members)
+            line += fmt::format(" {}{}", member.sign < 0 ? "-" : "+", member.pole + 1);
+        data d;
+        d.set("line", line);
+        lines.push_back(d);
+    }
+    if (!model.actuator.coils.failed_poles.empty()) {
+        std::string line = "failed coils:";
+        for (int pole : model.actuator.coils.failed_poles) line += " " + std::to_string(pole + 1);
+        data d;
+        d.set("line", line);
+        lines.push_back(d);
+    }
+    return lines;
+}
+
+}  // namespace
+
+GeneratedFile emit_header(const model::MagneticModel& model, const solve::NominalModel& nominal) {
+    const auto& a = model.actuator;
+    const std::size_t n = model.pole_count, m = model.coil_count, p = model.dof_count;
+
+    data context;
+    context.set("name", a.name);
+    context.set("title", a.title.empty() ? std::string("actuator model") : a.title);
+    context.set("version", std::string(ambc::version));
+    context.set("spec", a.spec_basename);
+    context.set("pole_count", std::to_string(n));
+    context.set("coil_count", std::to_string(m));
+    context.set("dof_count", std::to_string(p));
+    context.set("poles", pole_lines(model, nominal));
+    context.set("circuits", circuits_text(model));
+    context.set("coil_basis", model.coils.description);
+    context.set("coil_lines", coil_lines(model));
+
+    data dofs{data::type::list};
+    Eigen::VectorXd nominal_position(static_cast<Eigen::Index>(p));
+    for (std::size_t k = 0; k < p; ++k) {
+        data d;
+        d.set("name", a.dofs[k].name);
+        d.set("index", std::to_string(k));
+        d.set("kind", a.dofs[k].kind == ir::DofKind::rotation ? "rotation [rad]; its force is a torque [N*m]"
+                                                               : "translation [m]; its force in [N]");
+        dofs.push_back(d);
+        nominal_position(static_cast<Eigen::Index>(k)) = solve::to_double(a.dofs[k].nominal);
+    }
+    context.set("dofs", dofs);
+    context.set("nominal_position", braced_row(nominal_position));
+
+    Eigen::VectorXd area(static_cast<Eigen::Index>(n)), turns(static_cast<Eigen::Index>(n));
+    for (std::size_t j = 0; j < n; ++j) {
+        area(static_cast<Eigen::Index>(j)) = solve::to_double(a.poles[j].area);
+        turns(static_cast<Eigen::Index>(j)) = solve::to_double(a.poles[j].turns);
+    }
+    context.set("pole_area", braced_row(area));
+    context.set("pole_turns", braced_row(turns));
+    context.set("K", braced_matrix(nominal.K, ""));
+    context.set("V_nominal", braced_matrix(nominal.V, ""));
+    context.set("X_nominal", braced_matrices(nominal.X, ""));
+    {
+        std::string s = "{{\n";
+        for (std::size_t j = 0; j < p; ++j)
+            s += "    " + braced_matrices(nominal.dX[j], "    ") + (j + 1 < p ? ",\n" : "\n");
+        context.set("dX_nominal", s + "}}");
+    }
+
+    std::vector<Output> gaps, pole_currents, flux, force, current_jacobian, position_jacobian, matrices;
+    for (std::size_t j = 0; j < n; ++j) {
+        gaps.push_back({index1(j), model.gaps[j]});
+        pole_currents.push_back({index1(j), model.pole_currents[j]});
+        flux.push_back({index1(j), model.flux[j]});
+    }
+    for (std::size_t k = 0; k < p; ++k) {
+        force.push_back({index1(k), model.force[k]});
+        for (std::size_t c = 0; c < m; ++c)
+            current_jacobian.push_back({index2(k, c), model.force[k].diff(model.currents[c])});
+        for (std::size_t l = 0; l < p; ++l)
+            position_jacobian.push_back(
+                {index2(k, l), model.force[k].diff(GiNaC::ex_to<GiNaC::symbol>(model.position[l]))});
+    }
+    const auto x = model.force_matrices();
+    for (std::size_t k = 0; k < p; ++k)
+        for (unsigned r = 0; r < m; ++r)
+            for (unsigned c = 0; c < m; ++c) matrices.push_back({index3(k, r, c), x[k](r, c)});
+
+    context.set("gaps_body", body(model, gaps, false, true));
+    context.set("pole_currents_body", body(model, pole_currents, true, false));
+    context.set("flux_body", body(model, flux, true, true));
+    context.set("energy_body", body(model, {{"result", model.energy}}, true, true));
+    context.set("force_body", body(model, force, true, true));
+    context.set("force_current_jacobian_body", body(model, current_jacobian, true, true));
+    context.set("force_position_jacobian_body", body(model, position_jacobian, true, true));
+    context.set("force_matrices_body", body(model, matrices, false, true));
+
+    return {a.name + "/" + a.name + ".hpp", render_template("header.hpp.mustache", context)};
+}
+
+}  // namespace ambc::emit

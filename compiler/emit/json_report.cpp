@@ -1,0 +1,93 @@
+#include "emit/json_report.hpp"
+
+#include "ambc_version.hpp"
+#include "emit/canonical_printer.hpp"
+
+namespace ambc::emit {
+
+namespace {
+
+using json = nlohmann::ordered_json;
+
+json rows(const Eigen::MatrixXd& m) {
+    json out = json::array();
+    for (Eigen::Index r = 0; r < m.rows(); ++r) {
+        json row = json::array();
+        for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
+        out.push_back(row);
+    }
+    return out;
+}
+
+}  // namespace
+
+json json_report(const model::MagneticModel& model, const solve::NominalModel& nominal) {
+    const auto& a = model.actuator;
+    json report;
+    report["name"] = a.name;
+    report["title"] = a.title;
+    report["spec"] = a.spec_basename;
+    report["ambc_version"] = ambc::version;
+
+    report["dofs"] = json::array();
+    json dof_details = json::array();
+    for (const auto& dof : a.dofs) {
+        report["dofs"].push_back(dof.name);
+        dof_details.push_back({{"name", dof.name},
+                               {"kind", dof.kind == ir::DofKind::rotation ? "rotation" : "translation"},
+                               {"nominal", solve::to_double(dof.nominal)}});
+    }
+    report["dof_details"] = dof_details;
+    report["coils"] = model.coil_count;
+
+    json poles = json::array();
+    for (std::size_t j = 0; j < a.poles.size(); ++j) {
+        const auto& pole = a.poles[j];
+        json p;
+        p["number"] = pole.number;
+        if (!pole.label.empty()) p["label"] = pole.label;
+        if (pole.angle) p["angle"] = solve::to_double(*pole.angle);
+        p["area"] = solve::to_double(pole.area);
+        p["turns"] = solve::to_double(pole.turns);
+        p["gap"] = canonical_text(pole.gap);
+        p["nominal_gap"] = nominal.gaps(static_cast<Eigen::Index>(j));
+        poles.push_back(p);
+    }
+    report["poles"] = poles;
+
+    json circuits = json::array();
+    for (const auto& circuit : a.circuits) {
+        json c = json::array();
+        for (int pole : circuit.poles) c.push_back(pole + 1);
+        circuits.push_back(c);
+    }
+    report["circuits"] = circuits;
+
+    json sets = json::array();
+    for (const auto& set : a.coils.sets) {
+        json s = json::array();
+        for (const auto& member : set.members) s.push_back(member.sign * (member.pole + 1));
+        sets.push_back(s);
+    }
+    report["coil_sets"] = sets;
+    json failed = json::array();
+    for (int pole : a.coils.failed_poles) failed.push_back(pole + 1);
+    report["failed"] = failed;
+    report["K_basis"] = model.coils.description;
+
+    report["V"] = rows(nominal.V);
+    report["K"] = rows(nominal.K);
+    json x = json::object();
+    json dx = json::object();
+    for (std::size_t j = 0; j < a.dofs.size(); ++j) {
+        x[a.dofs[j].name] = rows(nominal.X[j]);
+        json per = json::object();
+        for (std::size_t k = 0; k < a.dofs.size(); ++k) per[a.dofs[k].name] = rows(nominal.dX[j][k]);
+        dx[a.dofs[j].name] = per;
+    }
+    report["X"] = x;
+    report["dX"] = dx;
+    return report;
+}
+
+}  // namespace ambc::emit

@@ -1,0 +1,15 @@
+// `ambc report --json`: the derived model as one JSON object. Other tools read
+// it, so keys are stable: name, dofs, coils, poles, V, K, X (see docs/report.md).
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "model/magnetic_model.hpp"
+#include "solve/nominal.hpp"
+
+namespace ambc::emit {
+
+// Keys keep their insertion order so the printed report is deterministic.
+nlohmann::ordered_json json_report(const model::MagneticModel& model, const solve::NominalModel& nominal);
+
+}  // namespace ambc::emit

@@ -1,0 +1,235 @@
+// Round trip: the headers ambc wrote for specs/ at build time, compiled into
+// this test, against (a) the compiler's own symbolic model and (b) the physics
+// the model claims: F = -dE/dq at constant flux = +dE/dq at constant current
+// (eq 11-13), by finite differences of the generated functions themselves.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "generated_apis.hpp"
+#include "pipeline.hpp"
+#include "solve/nominal.hpp"
+
+namespace {
+
+constexpr double mu0 = 4e-7 * 3.14159265358979323846;
+constexpr int samples = 12;
+
+template <typename Array>
+double max_abs(const Array& a) {
+    double m = 0;
+    for (double v : a) m = std::max(m, std::abs(v));
+    return m;
+}
+
+template <typename Api>
+class RoundTrip : public ::testing::Test {
+protected:
+    using Currents = typename Api::template Currents<double>;
+    using Position = typename Api::template Position<double>;
+
+    static void SetUpTestSuite() {
+        compilation_ = new ambc::Compilation(
+            ambc::compile_spec_file(std::string(AMBC_SOURCE_DIR) + "/specs/" + Api::spec + ".yaml"));
+    }
+    static void TearDownTestSuite() {
+        delete compilation_;
+        compilation_ = nullptr;
+    }
+
+    const ambc::model::MagneticModel& model() const { return compilation_->model; }
+
+    // A displacement of each dof that moves some gap by a fifth of the smallest nominal gap.
+    Position amplitudes() const {
+        const auto& mdl = model();
+        double smallest_gap = 1e300;
+        for (const auto& g : mdl.gaps) smallest_gap = std::min(smallest_gap, ambc::solve::to_double(g.subs(mdl.nominal)));
+        Position a{};
+        for (std::size_t k = 0; k < Api::p; ++k) {
+            double steepest = 0;
+            for (const auto& dg : mdl.gap_gradient[k])
+                steepest = std::max(steepest, std::abs(ambc::solve::to_double(dg.subs(mdl.nominal))));
+            a[k] = 0.2 * smallest_gap / steepest;
+        }
+        return a;
+    }
+
+    Position random_position(std::mt19937_64& rng) const {
+        std::uniform_real_distribution<double> u(-1.0, 1.0);
+        Position q = Api::template nominal_position<double>();
+        const Position a = amplitudes();
+        for (std::size_t k = 0; k < Api::p; ++k) q[k] += a[k] * u(rng);
+        return q;
+    }
+
+    static Currents random_currents(std::mt19937_64& rng) {
+        std::uniform_real_distribution<double> u(-5.0, 5.0);
+        Currents i{};
+        for (auto& v : i) v = u(rng);
+        return i;
+    }
+
+    GiNaC::exmap point(const Currents& i, const Position& q) const {
+        GiNaC::exmap at;
+        for (std::size_t k = 0; k < Api::m; ++k) at[model().currents[k]] = GiNaC::numeric(i[k]);
+        for (std::size_t k = 0; k < Api::p; ++k) at[model().position[k]] = GiNaC::numeric(q[k]);
+        return at;
+    }
+
+    static inline ambc::Compilation* compilation_ = nullptr;
+};
+
+using AllGenerated = ::testing::Types<asymmetric6_api, horseshoe1dof_api, quad4_api, radial8_api,
+                                      radial8_alive1235_api, radial8_fail678_api, radial8_fail8_api, threedof_api,
+                                      thrust_api>;
+TYPED_TEST_SUITE(RoundTrip, AllGenerated);
+
+TYPED_TEST(RoundTrip, SizesMatchTheCompilersModel) {
+    EXPECT_EQ(TypeParam::n, this->model().pole_count);
+    EXPECT_EQ(TypeParam::m, this->model().coil_count);
+    EXPECT_EQ(TypeParam::p, this->model().dof_count);
+}
+
+TYPED_TEST(RoundTrip, GapsFluxAndForceEqualTheSymbolicModel) {
+    std::mt19937_64 rng(20261213);
+    for (int s = 0; s < samples; ++s) {
+        const auto i = this->random_currents(rng);
+        const auto q = this->random_position(rng);
+        const auto at = this->point(i, q);
+        const auto& mdl = this->model();
+
+        const auto g = TypeParam::gaps(q);
+        for (std::size_t j = 0; j < TypeParam::n; ++j)
+            EXPECT_NEAR(g[j], ambc::solve::to_double(mdl.gaps[j].subs(at)), 1e-15) << "pole " << j + 1;
+
+        const auto b = TypeParam::flux(i, q);
+        const double b_scale = max_abs(b);
+        for (std::size_t j = 0; j < TypeParam::n; ++j)
+            EXPECT_NEAR(b[j], ambc::solve::to_double(mdl.flux[j].subs(at)), 1e-12 * b_scale) << "pole " << j + 1;
+
+        const auto f = TypeParam::force(i, q);
+        const double f_scale = max_abs(f) + 1e-9;
+        for (std::size_t k = 0; k < TypeParam::p; ++k)
+            EXPECT_NEAR(f[k], ambc::solve::to_double(mdl.force[k].subs(at)), 1e-11 * f_scale) << "dof " << k;
+
+        EXPECT_NEAR(TypeParam::energy(i, q), ambc::solve::to_double(mdl.energy.subs(at)),
+                    1e-12 * std::abs(TypeParam::energy(i, q)));
+    }
+}
+
+// eq 13 at constant flux, and the co-energy form at constant current.
+TYPED_TEST(RoundTrip, ForceIsTheEnergyGradient) {
+    std::mt19937_64 rng(7);
+    const auto amplitude = this->amplitudes();
+    std::vector<double> area;
+    for (const auto& pole : this->model().actuator.poles) area.push_back(ambc::solve::to_double(pole.area));
+    for (int s = 0; s < samples; ++s) {
+        const auto i = this->random_currents(rng);
+        const auto q = this->random_position(rng);
+        const auto f = TypeParam::force(i, q);
+        const auto b = TypeParam::flux(i, q);
+        const double f_scale = max_abs(f) + 1e-9;
+        auto energy_at_constant_flux = [&](const auto& position) {
+            const auto g = TypeParam::gaps(position);
+            double e = 0;
+            for (std::size_t j = 0; j < TypeParam::n; ++j) e += g[j] * area[j] * b[j] * b[j] / (2 * mu0);  // eq 11
+            return e;
+        };
+        for (std::size_t k = 0; k < TypeParam::p; ++k) {
+            const double h = 1e-5 * amplitude[k];
+            auto plus = q, minus = q;
+            plus[k] += h;
+            minus[k] -= h;
+            const double at_constant_flux = -(energy_at_constant_flux(plus) - energy_at_constant_flux(minus)) / (2 * h);
+            const double at_constant_current = (TypeParam::energy(i, plus) - TypeParam::energy(i, minus)) / (2 * h);
+            EXPECT_NEAR(f[k], at_constant_flux, 1e-7 * f_scale) << "dof " << k;
+            EXPECT_NEAR(f[k], at_constant_current, 1e-6 * f_scale) << "dof " << k;
+        }
+    }
+}
+
+TYPED_TEST(RoundTrip, JacobiansAreDerivativesOfTheForce) {
+    std::mt19937_64 rng(11);
+    const auto amplitude = this->amplitudes();
+    for (int s = 0; s < samples; ++s) {
+        const auto i = this->random_currents(rng);
+        const auto q = this->random_position(rng);
+        const auto di = TypeParam::force_current_jacobian(i, q);
+        const auto dq = TypeParam::force_position_jacobian(i, q);
+        const double f_scale = max_abs(TypeParam::force(i, q)) + 1e-9;
+        for (std::size_t c = 0; c < TypeParam::m; ++c) {
+            auto plus = i, minus = i;
+            plus[c] += 1e-4;
+            minus[c] -= 1e-4;
+            const auto fp = TypeParam::force(plus, q), fm = TypeParam::force(minus, q);
+            for (std::size_t k = 0; k < TypeParam::p; ++k)
+                EXPECT_NEAR(di[k][c], (fp[k] - fm[k]) / 2e-4, 1e-7 * f_scale) << "dF" << k << "/di" << c;
+        }
+        for (std::size_t l = 0; l < TypeParam::p; ++l) {
+            const double h = 1e-5 * amplitude[l];
+            auto plus = q, minus = q;
+            plus[l] += h;
+            minus[l] -= h;
+            const auto fp = TypeParam::force(i, plus), fm = TypeParam::force(i, minus);
+            for (std::size_t k = 0; k < TypeParam::p; ++k)
+                EXPECT_NEAR(dq[k][l] * amplitude[l], (fp[k] - fm[k]) / (2 * h) * amplitude[l], 1e-6 * f_scale)
+                    << "dF" << k << "/dq" << l;
+        }
+    }
+}
+
+// eq 16: F_j = î' X_j(q) î, with X_j symmetric; and the constexpr data.
+TYPED_TEST(RoundTrip, ForceMatricesAndNominalData) {
+    std::mt19937_64 rng(13);
+    for (int s = 0; s < samples; ++s) {
+        const auto i = this->random_currents(rng);
+        const auto q = this->random_position(rng);
+        const auto x = TypeParam::force_matrices(q);
+        const auto f = TypeParam::force(i, q);
+        const double f_scale = max_abs(f) + 1e-9;
+        for (std::size_t k = 0; k < TypeParam::p; ++k) {
+            EXPECT_NEAR(ambc::quadratic_form(x[k], i), f[k], 1e-12 * f_scale + 1e-12);
+            for (std::size_t r = 0; r < TypeParam::m; ++r)
+                for (std::size_t c = 0; c < TypeParam::m; ++c) EXPECT_EQ(x[k][r][c], x[k][c][r]);
+        }
+        const auto pole_i = TypeParam::pole_currents(i);
+        const auto expected = ambc::multiply(TypeParam::template K<double>(), i);
+        for (std::size_t j = 0; j < TypeParam::n; ++j) EXPECT_NEAR(pole_i[j], expected[j], 1e-13 * max_abs(i));
+        const auto b_nominal = TypeParam::flux(i, TypeParam::template nominal_position<double>());
+        const auto b_from_v = ambc::multiply(TypeParam::template V_nominal<double>(), pole_i);
+        for (std::size_t j = 0; j < TypeParam::n; ++j)
+            EXPECT_NEAR(b_nominal[j], b_from_v[j], 1e-12 * (max_abs(b_nominal) + 1e-12));
+    }
+
+    const auto& nominal = this->compilation_->nominal;
+    const auto q0 = TypeParam::template nominal_position<double>();
+    const auto x0 = TypeParam::force_matrices(q0);
+    const auto amplitude = this->amplitudes();
+    for (std::size_t k = 0; k < TypeParam::p; ++k) {
+        const double scale = nominal.X[k].cwiseAbs().maxCoeff() + 1e-300;
+        for (std::size_t r = 0; r < TypeParam::m; ++r)
+            for (std::size_t c = 0; c < TypeParam::m; ++c) {
+                EXPECT_EQ(TypeParam::template X_nominal<double>()[k][r][c],
+                          nominal.X[k](static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)));
+                EXPECT_NEAR(x0[k][r][c], nominal.X[k](static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)),
+                            1e-12 * scale);
+            }
+        // dX_nominal against finite differences of X(q).
+        for (std::size_t l = 0; l < TypeParam::p; ++l) {
+            const double h = 1e-5 * amplitude[l];
+            auto plus = q0, minus = q0;
+            plus[l] += h;
+            minus[l] -= h;
+            const auto xp = TypeParam::force_matrices(plus), xm = TypeParam::force_matrices(minus);
+            for (std::size_t r = 0; r < TypeParam::m; ++r)
+                for (std::size_t c = 0; c < TypeParam::m; ++c)
+                    EXPECT_NEAR(TypeParam::template dX_nominal<double>()[k][l][r][c] * amplitude[l],
+                                (xp[k][r][c] - xm[k][r][c]) / (2 * h) * amplitude[l], 1e-6 * scale);
+        }
+    }
+}
+
+}  // namespace
