@@ -51,6 +51,10 @@ target_include_directories(ambc_compiler PUBLIC
 target_link_libraries(ambc_compiler PUBLIC PkgConfig::GINAC Eigen3::Eigen fmt::fmt yaml-cpp nlohmann_json::nlohmann_json)
 # Identical output on every machine: no fused multiply-add contraction.
 target_compile_options(ambc_compiler PUBLIC -Wall -Wextra -ffp-contract=off)
+# GCC 12 reports -Wrestrict on ordinary `"literal" + std::string` (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(ambc_compiler PUBLIC -Wno-restrict)
+endif()
 
 add_executable(ambc compiler/driver/main.cpp)
 target_link_libraries(ambc PRIVATE ambc_compiler CLI11::CLI11)

@@ -25,6 +25,7 @@ poles:
   - {label: magnet 2 outer, area: A_outer, gap: g0 + z}
 circuits: [[1, 2], [3, 4]]
 coils:
+  resistance: 0.116   # ohm per pole coil: each magnet's 0.232 ohm coil (Table I), halved like its turns
   sets:
     - [1, -2]
     - [3, -4]

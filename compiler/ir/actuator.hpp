@@ -89,6 +89,9 @@ struct Coils {
     std::vector<int> failed_poles;  // 0-based; a set containing one of them carries no current
     std::vector<SourceLocation> failed_where;
     NullSpacePolicy null_space = NullSpacePolicy::remove;
+    // Resistance of one pole's coil [ohm]; a series set's circuit is the sum of
+    // its members. Absent when the spec gives none (no watts, no electrical model).
+    std::optional<GiNaC::ex> resistance;
 };
 
 struct Iron {

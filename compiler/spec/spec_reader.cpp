@@ -30,7 +30,7 @@ const std::vector<std::string> pole_default_keys = {"angle", "gap", "area", "tur
 const std::vector<std::string> ring_keys = {"count", "first_angle", "gap", "area", "turns"};
 const std::vector<std::string> dof_keys = {"name", "nominal", "kind"};
 const std::vector<std::string> circuit_keys = {"poles", "back_iron", "journal"};
-const std::vector<std::string> coils_keys = {"sets", "failed", "null_space"};
+const std::vector<std::string> coils_keys = {"sets", "failed", "null_space", "resistance"};
 const std::vector<std::string> iron_keys = {"saturation", "back_iron", "journal"};
 const std::vector<std::string> iron_path_keys = {"area", "length"};
 
@@ -997,6 +997,12 @@ private:
                 const Fields fields = read_fields(*map, "coils", coils_keys);
                 if (const Field* f = fields.find("sets")) read_coil_sets(*f, in_a_set);
                 if (const Field* f = fields.find("failed")) read_failed(*f);
+                if (const Field* f = fields.find("resistance")) {
+                    if (const auto resistance = read_constant(*f)) {
+                        coils.resistance = *resistance;
+                        check_positive(*resistance, location(*f), "coils", "resistance", "ohm");
+                    }
+                }
                 if (const Field* f = fields.find("null_space")) {
                     if (const auto policy = read_string(*f)) {
                         if (*policy == "remove")
