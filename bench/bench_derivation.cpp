@@ -23,19 +23,32 @@ std::string ring_spec(int poles) {
            std::to_string(poles) + ", gap: g0 - x*cos(theta) - y*sin(theta), area: A, turns: N}\n";
 }
 
-// Symbolic model (V(q), B, E, F, X_j(q)) plus its numbers at nominal (V, K, X_j, dX_j/dq_k).
+// Symbolic model (K, V(q), D(q), D_j(q), B, E, F) plus its numbers at nominal
+// (V, K, X_j, dX_j/dq_k): everything `ambc compile` derives before emitting.
 void derive_model(benchmark::State& state) {
     const auto actuator = ambc::spec::read_spec_text(ring_spec(static_cast<int>(state.range(0))), "ring.yaml");
     for (auto _ : state) {
         auto model = ambc::model::derive(actuator);
-        auto x = model.force_matrices();
         auto nominal = ambc::solve::evaluate_nominal(model);
-        benchmark::DoNotOptimize(x);
+        benchmark::DoNotOptimize(model);
         benchmark::DoNotOptimize(nominal);
     }
     state.counters["poles"] = static_cast<double>(state.range(0));
 }
 BENCHMARK(derive_model)->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMillisecond);
+
+// The symbolic X_j(q) = -K'V'D_jVK as matrices of expressions (what the
+// emitter turns into force_matrices()): O(n^3) terms, built on demand.
+void symbolic_force_matrices(benchmark::State& state) {
+    const auto actuator = ambc::spec::read_spec_text(ring_spec(static_cast<int>(state.range(0))), "ring.yaml");
+    const auto model = ambc::model::derive(actuator);
+    for (auto _ : state) {
+        auto x = model.force_matrices();
+        benchmark::DoNotOptimize(x);
+    }
+    state.counters["poles"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(symbolic_force_matrices)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond);
 
 // Baseline: R(x, y)^-1 by GiNaC's generic matrix inverse, nothing else.
 void generic_inverse_of_R(benchmark::State& state) {
@@ -59,8 +72,28 @@ void generic_inverse_of_R(benchmark::State& state) {
     }
     state.counters["poles"] = static_cast<double>(n);
 }
-// 8 poles takes tens of seconds a call: one iteration is enough to compare.
-BENCHMARK(generic_inverse_of_R)->Arg(4)->Arg(6)->Unit(benchmark::kMillisecond);
-BENCHMARK(generic_inverse_of_R)->Arg(8)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(generic_inverse_of_R)->Arg(4)->Arg(6)->Arg(8)->Unit(benchmark::kMillisecond);
+
+// Baseline 2: the matrix of eq 4 with every reluctance its own symbol, the
+// form a compiler that keeps the circuit general would invert. 8 poles takes
+// tens of seconds: one iteration is enough to compare.
+void generic_inverse_of_symbolic_R(benchmark::State& state) {
+    const auto n = static_cast<unsigned>(state.range(0));
+    std::vector<GiNaC::realsymbol> reluctance;
+    for (unsigned j = 0; j < n; ++j) reluctance.emplace_back("R" + std::to_string(j + 1));
+    for (auto _ : state) {
+        GiNaC::matrix r(n, n);
+        for (unsigned j = 0; j + 1 < n; ++j) {
+            r(j, j) = reluctance[j];
+            r(j, j + 1) = -reluctance[j + 1];
+        }
+        for (unsigned j = 0; j < n; ++j) r(n - 1, j) = 1;
+        auto inverse = r.inverse();
+        benchmark::DoNotOptimize(inverse);
+    }
+    state.counters["poles"] = static_cast<double>(n);
+}
+BENCHMARK(generic_inverse_of_symbolic_R)->Arg(4)->Arg(6)->Unit(benchmark::kMillisecond);
+BENCHMARK(generic_inverse_of_symbolic_R)->Arg(8)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -8,10 +8,14 @@ namespace {
 
 using GiNaC::ex;
 
+// Turns are almost always plain numbers, whose arithmetic GiNaC already keeps
+// exact; normal() is only needed (and costly) for anything else.
+ex simplified(const ex& e) { return GiNaC::is_exactly_a<GiNaC::numeric>(e) ? e : e.normal(); }
+
 ex dot(const std::vector<ex>& a, const std::vector<ex>& b) {
     ex s = 0;
     for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
-    return s.normal();
+    return simplified(s);
 }
 
 bool set_has_failed_coil(const ir::CoilSet& set, const std::vector<int>& failed) {
@@ -49,7 +53,7 @@ CoilBasis coil_basis(const ir::Actuator& actuator) {
             const auto b = static_cast<unsigned>(circuit.poles[t + 1]);
             std::vector<ex> row(m_sets, 0);
             for (unsigned c = 0; c < m_sets; ++c)
-                row[c] = (actuator.poles[a].turns * k_sets(a, c) - actuator.poles[b].turns * k_sets(b, c)).normal();
+                row[c] = simplified(actuator.poles[a].turns * k_sets(a, c) - actuator.poles[b].turns * k_sets(b, c));
             rows.push_back(std::move(row));
         }
     }
@@ -59,8 +63,8 @@ CoilBasis coil_basis(const ir::Actuator& actuator) {
     for (const auto& row : rows) {
         std::vector<ex> v = row;
         for (const auto& u : orthogonal) {
-            const ex coefficient = (dot(row, u) / dot(u, u)).normal();
-            for (unsigned c = 0; c < m_sets; ++c) v[c] = (v[c] - coefficient * u[c]).normal();
+            const ex coefficient = simplified(dot(row, u) / dot(u, u));
+            for (unsigned c = 0; c < m_sets; ++c) v[c] = simplified(v[c] - coefficient * u[c]);
         }
         if (std::any_of(v.begin(), v.end(), [](const ex& e) { return !e.is_zero(); })) orthogonal.push_back(v);
     }
@@ -74,12 +78,15 @@ CoilBasis coil_basis(const ir::Actuator& actuator) {
         return basis;
     }
 
-    GiNaC::matrix q(m_sets, rank);
-    for (unsigned j = 0; j < rank; ++j) {
-        const ex norm = GiNaC::sqrt(dot(orthogonal[j], orthogonal[j]));
-        for (unsigned c = 0; c < m_sets; ++c) q(c, j) = orthogonal[j][c] / norm;
-    }
-    basis.K = k_sets.mul(q);
+    std::vector<ex> inverse_norm(rank);
+    for (unsigned j = 0; j < rank; ++j) inverse_norm[j] = 1 / GiNaC::sqrt(dot(orthogonal[j], orthogonal[j]));
+    // K = K_sets Q: every pole is in exactly one set, so row r of K is its set's
+    // row of Q with the set's sign; no general matrix product needed.
+    basis.K = GiNaC::matrix(n, rank);
+    for (unsigned r = 0; r < n; ++r)
+        for (unsigned c = 0; c < m_sets; ++c)
+            if (!k_sets(r, c).is_zero())
+                for (unsigned j = 0; j < rank; ++j) basis.K(r, j) = k_sets(r, c) * orthogonal[j][c] * inverse_norm[j];
     basis.removed_null_space = static_cast<int>(m_sets - rank);
     basis.description = "orthonormal Gram-Schmidt basis of the rows of N (eq 21): flux-free currents removed";
     return basis;

@@ -55,27 +55,34 @@ MagneticModel derive(const ir::Actuator& actuator) {
         model.pole_currents.push_back(current);
     }
 
-    // Closed-form V(q) and B(Î, q), circuit by circuit (see the header).
+    // Closed-form V(q) and B(Î, q), circuit by circuit (see the header). Each
+    // 1/g_j is built once and shared: GiNaC normalises every new power of a
+    // sum, and that normalisation is most of the derivation's cost.
+    std::vector<ex> inverse_gap, permeance;  // 1/g_j, P_j/mu0 = A_j/g_j
+    for (const auto& pole : a.poles) {
+        inverse_gap.push_back(GiNaC::pow(pole.gap, -1));
+        permeance.push_back(pole.area * inverse_gap.back());
+    }
     model.V = GiNaC::matrix(static_cast<unsigned>(n), static_cast<unsigned>(n));
     model.flux.assign(n, 0);
     for (const auto& circuit : a.circuits) {
         ex permeance_sum = 0;
         ex weighted_mmf = 0;
         for (int j : circuit.poles) {
-            const auto& pole = a.poles[static_cast<std::size_t>(j)];
-            permeance_sum += pole.area / pole.gap;
-            weighted_mmf += pole.area / pole.gap * pole.turns * model.pole_currents[static_cast<std::size_t>(j)];
+            const auto uj = static_cast<std::size_t>(j);
+            permeance_sum += permeance[uj];
+            weighted_mmf += permeance[uj] * a.poles[uj].turns * model.pole_currents[uj];
         }
-        const ex node_potential = weighted_mmf / permeance_sum;
+        const ex inverse_sum = GiNaC::pow(permeance_sum, -1);
+        const ex node_potential = weighted_mmf * inverse_sum;
         std::vector<ex> share;  // P_k N_k / S: how much of pole k's mmf every pole of the circuit sees
-        for (int k : circuit.poles) {
-            const auto& pole = a.poles[static_cast<std::size_t>(k)];
-            share.push_back(pole.area / pole.gap * pole.turns / permeance_sum);
-        }
+        for (int k : circuit.poles)
+            share.push_back(permeance[static_cast<std::size_t>(k)] * a.poles[static_cast<std::size_t>(k)].turns *
+                            inverse_sum);
         for (int j : circuit.poles) {
             const auto& pole = a.poles[static_cast<std::size_t>(j)];
             const auto uj = static_cast<unsigned>(j);
-            const ex scale = mu0() / pole.gap;
+            const ex scale = mu0() * inverse_gap[uj];
             model.flux[uj] = scale * (pole.turns * model.pole_currents[uj] - node_potential);
             for (std::size_t t = 0; t < circuit.poles.size(); ++t) {
                 const int k = circuit.poles[t];
@@ -84,12 +91,13 @@ MagneticModel derive(const ir::Actuator& actuator) {
         }
     }
 
+    std::vector<ex> flux_squared;
+    for (const auto& b : model.flux) flux_squared.push_back(GiNaC::pow(b, 2));
     model.energy = 0;
-    for (std::size_t j = 0; j < n; ++j) model.energy += model.energy_diagonal[j] * GiNaC::pow(model.flux[j], 2);
+    for (std::size_t j = 0; j < n; ++j) model.energy += model.energy_diagonal[j] * flux_squared[j];
     for (std::size_t k = 0; k < p; ++k) {
         ex f = 0;
-        for (std::size_t j = 0; j < n; ++j)
-            f -= model.energy_diagonal_gradient[k][j] * GiNaC::pow(model.flux[j], 2);
+        for (std::size_t j = 0; j < n; ++j) f -= model.energy_diagonal_gradient[k][j] * flux_squared[j];
         model.force.push_back(f);
     }
     return model;
