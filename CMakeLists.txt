@@ -10,6 +10,17 @@ endif()
 
 option(AMBC_BUILD_TESTS "Build the test suite" ON)
 option(AMBC_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(AMBC_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(AMBC_SANITIZE)
+  set(AMBC_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  # With clang the same build also instruments for libFuzzer (fuzz/).
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    list(APPEND AMBC_SANITIZER_FLAGS -fsanitize=fuzzer-no-link)
+  endif()
+  add_compile_options(${AMBC_SANITIZER_FLAGS})
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
@@ -59,8 +70,22 @@ endif()
 add_executable(ambc compiler/driver/main.cpp)
 target_link_libraries(ambc PRIVATE ambc_compiler CLI11::CLI11)
 
-install(TARGETS ambc RUNTIME DESTINATION bin)
-install(DIRECTORY runtime/include/ DESTINATION include)
+# cmake --install: the compiler, the runtime headers and a CMake package, so a
+# controller build can find_package(ambc) and call ambc_generate().
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set_target_properties(ambc_runtime PROPERTIES EXPORT_NAME runtime)
+install(TARGETS ambc ambc_runtime EXPORT ambcTargets
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY runtime/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(AMBC_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/ambc)
+install(EXPORT ambcTargets NAMESPACE ambc:: DESTINATION ${AMBC_CMAKE_DIR})
+configure_package_config_file(cmake/ambcConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/ambcConfig.cmake
+  INSTALL_DESTINATION ${AMBC_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ambcConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ambcConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/ambcConfigVersion.cmake
+  cmake/ambcGenerate.cmake DESTINATION ${AMBC_CMAKE_DIR})
 
 if(AMBC_BUILD_TESTS)
   enable_testing()
@@ -68,4 +93,7 @@ if(AMBC_BUILD_TESTS)
 endif()
 if(AMBC_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(AMBC_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_subdirectory(fuzz)
 endif()

@@ -1,9 +1,25 @@
 #!/usr/bin/env bash
-# Runs the whole test suite: installs what is missing, builds everything,
-# and runs ctest (unit, paper-number, golden, round-trip and CLI tests).
+# Runs the whole test suite, as CI does (.ci/run):
+#   1. install what is missing, build (Release, gcc) and run ctest: unit, paper,
+#      golden, round-trip, CLI and installed-package tests;
+#   2. build everything again with clang under AddressSanitizer and
+#      UndefinedBehaviorSanitizer, fuzz the spec front end for a bounded time,
+#      and run the same ctest suite under the sanitizers.
+# AMBC_QUICK=1 stops after step 1 (for the edit-compile-test loop).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+jobs="$(nproc)"
 bash scripts/install-deps.sh
+
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
-cmake --build build -j "$(nproc)"
-ctest --test-dir build --output-on-failure -j "$(nproc)"
+cmake --build build -j "$jobs"
+ctest --test-dir build --output-on-failure -j "$jobs"
+[ "${AMBC_QUICK:-0}" = 1 ] && exit 0
+
+echo "== sanitizers (clang, ASan + UBSan) and fuzzing =="
+CXX=clang++ cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DAMBC_SANITIZE=ON -DAMBC_BUILD_BENCHMARKS=OFF > /dev/null
+cmake --build build-sanitize -j "$jobs"
+bash scripts/fuzz.sh "${AMBC_FUZZ_SECONDS:-60}"
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir build-sanitize --output-on-failure -j "$jobs"

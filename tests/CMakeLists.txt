@@ -58,3 +58,9 @@ target_link_libraries(ambc_roundtrip_tests PRIVATE ambc_compiler ambc::runtime G
 target_compile_definitions(ambc_roundtrip_tests PRIVATE AMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_source_files_properties(roundtrip/float_variant.cpp PROPERTIES COMPILE_OPTIONS "${AMBC_GENERATED_CODE_FLAGS}")
 gtest_discover_tests(ambc_roundtrip_tests DISCOVERY_TIMEOUT 60)
+
+# The installed CMake package, used by a standalone project (find_package + ambc_generate).
+add_test(NAME installed_package
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_check
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/package_check.cmake)

@@ -1,0 +1,31 @@
+// libFuzzer target: any bytes as a spec. The front end may reject them, but
+// only with a SpecError; anything else (a crash, a sanitizer report, another
+// exception type) is a bug, and each one found becomes a tests/bad/ case.
+// Small accepted specs also go through derivation and emission, so the
+// stages after the reader see odd-but-valid IR too.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "ir/diagnostics.hpp"
+#include "model/magnetic_model.hpp"
+#include "pipeline.hpp"
+#include "solve/nominal.hpp"
+#include "spec/spec_reader.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    const std::string text(reinterpret_cast<const char*>(data), size);
+    try {
+        auto actuator = ambc::spec::read_spec_text(text, "fuzz.yaml");
+        // Derivation cost grows with the pole count; large ones only slow the search.
+        if (actuator.poles.size() <= 8 && actuator.dofs.size() <= 3) {
+            ambc::Compilation compilation;
+            compilation.model = ambc::model::derive(actuator);
+            compilation.nominal = ambc::solve::evaluate_nominal(compilation.model);
+            (void)ambc::generate_files(compilation);
+        }
+    } catch (const ambc::SpecError&) {
+        // rejected with a diagnostic: the expected outcome for most inputs
+    }
+    return 0;
+}
