@@ -64,3 +64,9 @@ add_test(NAME installed_package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_check
           -P ${CMAKE_CURRENT_SOURCE_DIR}/package_check.cmake)
+
+# The HTML design report in headless Chromium: every figure must render.
+add_test(NAME html_report
+  COMMAND ${CMAKE_COMMAND} -DAMBC=$<TARGET_FILE:ambc> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/html_check "-DSPECS=radial8_fail678;thrust"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/html_check.cmake)

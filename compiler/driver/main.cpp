@@ -2,7 +2,7 @@
 //
 //   ambc check   SPEC            validate only
 //   ambc compile SPEC -o DIR     write DIR/<name>/<name>.hpp and <name>.json
-//   ambc report  SPEC [--json]   the derived model, as text or JSON
+//   ambc report  SPEC [--json] [--html DIR]   the derived model, as text, JSON or a page
 //
 // Exit codes: 0 success, 2 the spec is wrong (file:line:col diagnostics on
 // stderr), 1 anything else (cannot write output, internal error).
@@ -15,6 +15,7 @@
 #include "emit/output_writer.hpp"
 #include "ir/diagnostics.hpp"
 #include "pipeline.hpp"
+#include "emit/html_report.hpp"
 #include "emit/json_report.hpp"
 #include "emit/text_report.hpp"
 
@@ -27,6 +28,7 @@ int run(CLI::App& app, int argc, char** argv) {
     std::vector<std::string> specs;
     std::string output_dir = "generated";
     bool as_json = false;
+    std::string html_dir;
 
     auto* check = app.add_subcommand("check", "Validate specs; report errors as file:line:col");
     check->add_option("spec", specs, "actuator spec (YAML)")->required();
@@ -36,6 +38,7 @@ int run(CLI::App& app, int argc, char** argv) {
     auto* report = app.add_subcommand("report", "Print the derived model");
     report->add_option("spec", specs, "actuator spec (YAML)")->required()->expected(1);
     report->add_flag("--json", as_json, "one JSON object on stdout");
+    report->add_option("--html", html_dir, "write a design report page to DIR/index.html");
 
     app.parse(argc, argv);
 
@@ -51,8 +54,13 @@ int run(CLI::App& app, int argc, char** argv) {
     }
     if (report->parsed()) {
         const auto& c = compilations.front();
-        if (as_json) std::cout << ambc::emit::json_report(c.model, c.nominal).dump(2) << "\n";
-        else std::cout << ambc::emit::text_report(c.model, c.nominal);
+        const auto report_json = ambc::emit::json_report(c.model, c.nominal);
+        if (!html_dir.empty()) {
+            ambc::emit::write_files_atomically(html_dir, {{"index.html", ambc::emit::html_report(report_json)}});
+            fmt::print(stderr, "wrote {}/index.html\n", html_dir);
+        }
+        if (as_json) std::cout << report_json.dump(2) << "\n";
+        else if (html_dir.empty()) std::cout << ambc::emit::text_report(c.model, c.nominal);
         return 0;
     }
     std::vector<ambc::emit::GeneratedFile> files;
