@@ -20,6 +20,8 @@ if(AMBC_SANITIZE)
   endif()
   add_compile_options(${AMBC_SANITIZER_FLAGS})
   add_link_options(-fsanitize=address,undefined)
+  add_library(ambc_sanitizer_defaults OBJECT cmake/sanitizer_defaults.cpp)
+  link_libraries(ambc_sanitizer_defaults)
 endif()
 
 find_package(PkgConfig REQUIRED)

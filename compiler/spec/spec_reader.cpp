@@ -75,6 +75,31 @@ std::string kind_of(const YAML::Node& node) {
     }
 }
 
+bool is_valid_utf8(std::string_view s) {
+    std::size_t i = 0;
+    while (i < s.size()) {
+        const auto c = static_cast<unsigned char>(s[i]);
+        std::size_t extra = 0;
+        unsigned long code = 0;
+        if (c < 0x80) { ++i; continue; }
+        if ((c & 0xE0) == 0xC0) { extra = 1; code = c & 0x1F; }
+        else if ((c & 0xF0) == 0xE0) { extra = 2; code = c & 0x0F; }
+        else if ((c & 0xF8) == 0xF0) { extra = 3; code = c & 0x07; }
+        else return false;
+        if (i + extra >= s.size()) return false;  // truncated sequence
+        for (std::size_t k = 1; k <= extra; ++k) {
+            const auto cc = static_cast<unsigned char>(s[i + k]);
+            if ((cc & 0xC0) != 0x80) return false;
+            code = (code << 6) | (cc & 0x3F);
+        }
+        // Overlong forms, surrogates and values past U+10FFFF are not UTF-8.
+        static const unsigned long smallest[] = {0, 0x80, 0x800, 0x10000};
+        if (code < smallest[extra] || (code >= 0xD800 && code <= 0xDFFF) || code > 0x10FFFF) return false;
+        i += extra + 1;
+    }
+    return true;
+}
+
 std::string format_g(double value) { return fmt::format("{:g}", value); }
 
 // The numeric value of a constant expression; nullopt when it is not a real number.
@@ -273,12 +298,23 @@ private:
                                        : "missing required key '" + key + "' in " + context);
     }
 
+    // Strings reach C++ comments and JSON: a line break would end a comment
+    // and let text escape into code, and JSON needs valid UTF-8.
     std::optional<std::string> read_string(const Field& field) {
         if (!field.value.IsScalar()) {
             error(location(field), "expected a string for '" + field.key + "', got " + kind_of(field.value));
             return std::nullopt;
         }
-        return field.value.Scalar();
+        const std::string& text = field.value.Scalar();
+        if (!is_valid_utf8(text)) {
+            error(location(field), "'" + field.key + "' is not valid UTF-8");
+            return std::nullopt;
+        }
+        if (std::any_of(text.begin(), text.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; })) {
+            error(location(field), "'" + field.key + "' must be one line without control characters");
+            return std::nullopt;
+        }
+        return text;
     }
 
     // A list value; a missing value counts as an empty list.
