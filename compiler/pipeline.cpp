@@ -9,7 +9,17 @@ Compilation compile_spec_file(const std::string& path) {
     Compilation c;
     c.model = model::derive(spec::read_spec_file(path));
     c.nominal = solve::evaluate_nominal(c.model);
+    c.electrical = derive_electrical_stage(c.model);
     return c;
+}
+
+std::optional<ElectricalStage> derive_electrical_stage(const model::MagneticModel& model) {
+    if (!model.actuator.electrical) return std::nullopt;
+    ElectricalStage stage;
+    stage.model = model::derive_electrical(model);
+    stage.numbers = solve::evaluate_electrical(model, stage.model);
+    stage.dynamics = solve::build_dynamics(model, stage.numbers);
+    return stage;
 }
 
 std::vector<emit::GeneratedFile> generate_files(const Compilation& compilation) {

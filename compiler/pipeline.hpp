@@ -4,19 +4,33 @@
 // be called alone; this file only strings them together for the driver.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "emit/header_emitter.hpp"
+#include "model/electrical_model.hpp"
 #include "model/magnetic_model.hpp"
+#include "solve/dynamics.hpp"
 #include "solve/nominal.hpp"
 
 namespace ambc {
 
+// The electrical and dynamic model: only for specs with an `amplifier`.
+struct ElectricalStage {
+    model::ElectricalModel model;
+    solve::ElectricalNumbers numbers;
+    solve::ActuatorDynamics dynamics;
+};
+
 struct Compilation {
     model::MagneticModel model;
     solve::NominalModel nominal;
+    std::optional<ElectricalStage> electrical;
 };
+
+// The electrical stage of a derived model (nullopt without an amplifier).
+std::optional<ElectricalStage> derive_electrical_stage(const model::MagneticModel& model);
 
 // Throws SpecError for anything wrong with the spec.
 Compilation compile_spec_file(const std::string& path);

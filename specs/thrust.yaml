@@ -29,3 +29,20 @@ coils:
   sets:
     - [1, -2]
     - [3, -4]
+# Amplifier of §II-A: G_I = (206 s + 578)/(0.232 s), G_V = 1.5 (206 s + 578)/s,
+# so G_V = 1.5 R0 G_I and the DC transconductance is 1.5 A/V; 160 V bus.
+amplifier:
+  voltage_gain: 1.5*(206*s + 578)/s
+  current_gain: (206*s + 578)/(0.232*s)
+  sense_resistance: 0.232
+  bus_voltage: 160
+  sample_rate: 20000
+operating_point:
+  currents: [7, 7]   # I_b of Table I in both magnets
+# c = 0.015 A/(T m^2 sqrt(s)) from §III-A; c' = mu0 A_g c / (2 g0) with the outer annulus as A_g.
+eddy_currents:
+  coefficient: mu0*A_outer*0.015/(2*g0)
+  band: [1, 10000]
+  tolerance: 0.01
+plant:
+  inertia: [34]   # kg (§II-A)

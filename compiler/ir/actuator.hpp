@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "ir/diagnostics.hpp"
+#include "ir/electrical.hpp"
 
 namespace ambc::ir {
 
@@ -110,6 +111,7 @@ struct Actuator {
     std::vector<Circuit> circuits;
     Coils coils;
     Iron iron;
+    std::optional<Electrical> electrical;  // amplifier, operating point, eddy currents, plant
 };
 
 }  // namespace ambc::ir

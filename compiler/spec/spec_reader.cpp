@@ -24,7 +24,13 @@ using GiNaC::ex;
 constexpr long max_ring_count = 1000;
 
 const std::vector<std::string> top_level_keys = {"name",    "title",    "parameters", "dofs", "pole_defaults",
-                                                 "poles",   "circuits", "coils",      "iron"};
+                                                 "poles",   "circuits", "coils",      "iron",
+                                                 "amplifier", "operating_point", "eddy_currents", "plant"};
+const std::vector<std::string> amplifier_keys = {"voltage_gain", "current_gain", "sense_resistance", "bus_voltage",
+                                                 "sample_rate"};
+const std::vector<std::string> operating_point_keys = {"currents"};
+const std::vector<std::string> eddy_keys = {"coefficient", "band", "order", "tolerance"};
+const std::vector<std::string> plant_keys = {"inertia"};
 const std::vector<std::string> pole_keys = {"label", "angle", "gap", "area", "turns", "ring"};
 const std::vector<std::string> pole_default_keys = {"angle", "gap", "area", "turns"};
 const std::vector<std::string> ring_keys = {"count", "first_angle", "gap", "area", "turns"};
@@ -457,6 +463,7 @@ private:
         read_circuits(top.find("circuits"), top.find("poles"));
         read_coils(top.find("coils"));
         if (dofs) check_dofs_used();
+        read_electrical(top, root_where);
     }
 
     void read_name(const Field& field) {
@@ -1074,6 +1081,255 @@ private:
             failed.push_back(pole);
             actuator_.coils.failed_where.push_back(location(element));
         }
+    }
+
+    // ---- amplifier, operating point, eddy currents, plant ---------------
+
+    // A rational function of the Laplace variable s, split exactly into
+    // numerator and denominator polynomials.
+    std::optional<ir::TransferFunction> read_transfer_function(const Field& field) {
+        const auto text = read_expression_text(field);
+        if (!text) return std::nullopt;
+        NameScope scope = constant_scope_;
+        static const GiNaC::realsymbol laplace("s");
+        scope.values["s"] = laplace;
+        scope.unavailable.erase("s");
+        const auto value = evaluate(*text, scope);
+        if (!value) return std::nullopt;
+        const ex nd = GiNaC::normal(*value).numer_denom();
+        const ex num = nd.op(0).expand();
+        const ex den = nd.op(1).expand();
+        if (!num.is_polynomial(laplace) || !den.is_polynomial(laplace)) {
+            error(location(field), "'" + field.key + "' is not a rational function of s");
+            return std::nullopt;
+        }
+        ir::TransferFunction tf;
+        tf.source_text = text->text;
+        tf.where = location(field);
+        const int num_degree = num.degree(laplace);
+        const int den_degree = den.degree(laplace);
+        if (num.is_zero()) {
+            error(location(field), "'" + field.key + "' is identically zero");
+            return std::nullopt;
+        }
+        if (num_degree > den_degree) {
+            error(location(field), "'" + field.key + "' is improper (numerator degree " + std::to_string(num_degree) +
+                                       " above denominator degree " + std::to_string(den_degree) +
+                                       "): no amplifier has unbounded gain at high frequency");
+            return std::nullopt;
+        }
+        for (int k = 0; k <= num_degree; ++k) {
+            const ex c = num.coeff(laplace, k);
+            if (!real_value(c)) {
+                error(location(field), "'" + field.key + "' has a coefficient that is not a real number");
+                return std::nullopt;
+            }
+            tf.numerator.push_back(c);
+        }
+        for (int k = 0; k <= den_degree; ++k) {
+            const ex c = den.coeff(laplace, k);
+            if (!real_value(c)) {
+                error(location(field), "'" + field.key + "' has a coefficient that is not a real number");
+                return std::nullopt;
+            }
+            tf.denominator.push_back(c);
+        }
+        return tf;
+    }
+
+    std::optional<ex> read_positive(const Field& field, const std::string& owner, const std::string& unit) {
+        auto value = read_constant(field);
+        if (!value) return std::nullopt;
+        const auto before = diagnostics_.size();
+        check_positive(*value, location(field), owner, field.key, unit);
+        if (diagnostics_.size() != before) return std::nullopt;
+        return value;
+    }
+
+    std::optional<std::vector<ex>> read_constant_list(const Field& field, std::size_t expected_size,
+                                                      const std::string& what) {
+        const auto list = read_list(field);
+        if (!list) return std::nullopt;
+        if (list->size() != expected_size) {
+            error(location(field), "'" + field.key + "' needs " + std::to_string(expected_size) + " entries (" + what +
+                                       "), got " + std::to_string(list->size()));
+            return std::nullopt;
+        }
+        std::vector<ex> values;
+        bool ok = true;
+        for (const auto& element : *list) {
+            if (!element.IsScalar()) {
+                error(location(element), "expected a number or expression in '" + field.key + "', got " + kind_of(element));
+                ok = false;
+                continue;
+            }
+            const auto value = evaluate(expression_text_of(element), constant_scope_);
+            if (!value) {
+                ok = false;
+                continue;
+            }
+            if (!real_value(*value)) {
+                error(location(element), "entry of '" + field.key + "' is not a real number");
+                ok = false;
+                continue;
+            }
+            values.push_back(*value);
+        }
+        if (!ok) return std::nullopt;
+        return values;
+    }
+
+    void read_electrical(const Fields& top, const SourceLocation& root_where) {
+        const Field* amplifier = top.find("amplifier");
+        const Field* operating_point = top.find("operating_point");
+        const Field* eddy = top.find("eddy_currents");
+        const Field* plant = top.find("plant");
+        if (amplifier == nullptr) {
+            for (const Field* f : {operating_point, eddy, plant})
+                if (f != nullptr)
+                    error(location(f->key_node), "'" + f->key + "' needs an 'amplifier': it belongs to the electrical model");
+            return;
+        }
+        ir::Electrical electrical;
+        bool ok = true;
+        const auto amp_map = read_map(*amplifier);
+        if (!amp_map) return;
+        {
+            const Fields fields = read_fields(*amp_map, "amplifier", amplifier_keys);
+            const SourceLocation where = location(*amplifier);
+            electrical.amplifier.where = where;
+            require(fields, "voltage_gain", "amplifier", where);
+            require(fields, "current_gain", "amplifier", where);
+            require(fields, "sense_resistance", "amplifier", where);
+            ok = fields.find("voltage_gain") && fields.find("current_gain") && fields.find("sense_resistance");
+            if (const Field* f = fields.find("voltage_gain")) {
+                if (auto tf = read_transfer_function(*f)) electrical.amplifier.voltage_gain = *tf; else ok = false;
+            }
+            if (const Field* f = fields.find("current_gain")) {
+                if (auto tf = read_transfer_function(*f)) electrical.amplifier.current_gain = *tf; else ok = false;
+            }
+            if (const Field* f = fields.find("sense_resistance")) {
+                if (auto v = read_positive(*f, "amplifier", "ohm")) electrical.amplifier.sense_resistance = *v; else ok = false;
+            }
+            if (const Field* f = fields.find("bus_voltage")) {
+                if (auto v = read_positive(*f, "amplifier", "V")) electrical.amplifier.bus_voltage = *v; else ok = false;
+            }
+            if (const Field* f = fields.find("sample_rate")) {
+                if (auto v = read_positive(*f, "amplifier", "Hz")) electrical.amplifier.sample_rate = *v; else ok = false;
+            }
+        }
+        if (!actuator_.coils.resistance) {
+            error(location(amplifier->key_node), "an 'amplifier' needs the coil resistance ('coils: resistance')");
+            ok = false;
+        }
+        const std::size_t set_count = actuator_.coils.sets.size();
+        if (operating_point == nullptr) {
+            error(location(amplifier->key_node),
+                  "an 'amplifier' needs an 'operating_point' with the bias current of every coil set");
+            ok = false;
+        } else if (const auto map = read_map(*operating_point)) {
+            const Fields fields = read_fields(*map, "operating_point", operating_point_keys);
+            electrical.operating_point.where = location(*operating_point);
+            require(fields, "currents", "operating_point", electrical.operating_point.where);
+            if (const Field* f = fields.find("currents")) {
+                if (auto values = read_constant_list(*f, set_count, "one bias current per coil set")) {
+                    electrical.operating_point.currents = *values;
+                    for (std::size_t k = 0; k < set_count && k < values->size(); ++k) {
+                        const bool failed = std::any_of(
+                            actuator_.coils.sets[k].members.begin(), actuator_.coils.sets[k].members.end(),
+                            [&](const ir::CoilSet::Member& m) {
+                                return std::find(actuator_.coils.failed_poles.begin(), actuator_.coils.failed_poles.end(),
+                                                 m.pole) != actuator_.coils.failed_poles.end();
+                            });
+                        if (failed && !(*values)[k].is_zero()) {
+                            error(location(*f), "coil set " + std::to_string(k + 1) +
+                                                    " has a failed coil: its bias current must be 0");
+                            ok = false;
+                        }
+                    }
+                } else {
+                    ok = false;
+                }
+            } else {
+                ok = false;
+            }
+        } else {
+            ok = false;
+        }
+        if (eddy != nullptr) {
+            if (const auto map = read_map(*eddy)) {
+                const Fields fields = read_fields(*map, "eddy_currents", eddy_keys);
+                ir::EddyCurrents e;
+                e.where = location(*eddy);
+                e.band_low = 1;
+                e.band_high = 10000;
+                e.tolerance = GiNaC::numeric(1, 100);
+                require(fields, "coefficient", "eddy_currents", e.where);
+                if (const Field* f = fields.find("coefficient")) {
+                    if (auto v = read_positive(*f, "eddy_currents", "s^(1/2)")) e.coefficient = *v; else ok = false;
+                } else {
+                    ok = false;
+                }
+                if (const Field* f = fields.find("band")) {
+                    if (auto band = read_constant_list(*f, 2, "lowest and highest frequency in Hz")) {
+                        e.band_low = (*band)[0];
+                        e.band_high = (*band)[1];
+                        const auto lo = real_value(e.band_low);
+                        const auto hi = real_value(e.band_high);
+                        if (!lo || !hi || *lo <= 0 || *hi <= *lo) {
+                            error(location(*f), "'band' must be two frequencies 0 < low < high [Hz]");
+                            ok = false;
+                        }
+                    } else {
+                        ok = false;
+                    }
+                }
+                if (const Field* f = fields.find("order")) {
+                    const auto v = read_constant(*f);
+                    const auto number = v ? real_value(*v) : std::nullopt;
+                    if (!number || *number < 1 || *number > 20 || *number != static_cast<double>(static_cast<int>(*number))) {
+                        error(location(*f), "'order' must be an integer from 1 to 20");
+                        ok = false;
+                    } else {
+                        e.order = static_cast<int>(*number);
+                    }
+                }
+                if (const Field* f = fields.find("tolerance")) {
+                    if (auto v = read_positive(*f, "eddy_currents", "")) e.tolerance = *v; else ok = false;
+                }
+                electrical.eddy_currents = e;
+            } else {
+                ok = false;
+            }
+        }
+        if (plant != nullptr) {
+            if (const auto map = read_map(*plant)) {
+                const Fields fields = read_fields(*map, "plant", plant_keys);
+                ir::Plant pl;
+                pl.where = location(*plant);
+                require(fields, "inertia", "plant", pl.where);
+                if (const Field* f = fields.find("inertia")) {
+                    if (auto values = read_constant_list(*f, actuator_.dofs.size(), "mass or inertia of every dof")) {
+                        for (const auto& v : *values) {
+                            if (*real_value(v) <= 0) {
+                                error(location(*f), "'inertia' entries must be positive");
+                                ok = false;
+                            }
+                        }
+                        pl.inertia = *values;
+                    } else {
+                        ok = false;
+                    }
+                } else {
+                    ok = false;
+                }
+                electrical.plant = pl;
+            } else {
+                ok = false;
+            }
+        }
+        static_cast<void>(root_where);
+        if (ok) actuator_.electrical = std::move(electrical);
     }
 
     void check_dofs_used() {

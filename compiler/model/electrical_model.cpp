@@ -1,0 +1,79 @@
+#include "model/electrical_model.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace ambc::model {
+
+namespace {
+
+using GiNaC::ex;
+
+bool set_is_alive(const ir::CoilSet& set, const std::vector<int>& failed) {
+    return std::none_of(set.members.begin(), set.members.end(), [&](const ir::CoilSet::Member& m) {
+        return std::find(failed.begin(), failed.end(), m.pole) != failed.end();
+    });
+}
+
+}  // namespace
+
+ElectricalModel derive_electrical(const MagneticModel& model) {
+    const ir::Actuator& a = model.actuator;
+    if (!a.electrical || !a.coils.resistance) throw std::logic_error("derive_electrical without an amplifier");
+    const ir::Electrical& el = *a.electrical;
+    ElectricalModel e;
+    const auto n = static_cast<unsigned>(model.pole_count);
+    const auto p = model.dof_count;
+
+    for (std::size_t s = 0; s < a.coils.sets.size(); ++s)
+        if (set_is_alive(a.coils.sets[s], a.coils.failed_poles)) e.circuit_sets.push_back(static_cast<int>(s));
+    const auto ms = static_cast<unsigned>(e.circuit_sets.size());
+    for (unsigned c = 0; c < ms; ++c) e.circuit_currents.emplace_back("ambc_circuit_current_" + std::to_string(c + 1));
+
+    e.C = GiNaC::matrix(n, ms);
+    for (unsigned c = 0; c < ms; ++c) {
+        const auto& set = a.coils.sets[static_cast<std::size_t>(e.circuit_sets[c])];
+        for (const auto& member : set.members) e.C(static_cast<unsigned>(member.pole), c) = member.sign;
+        e.circuit_resistance.push_back(*a.coils.resistance * static_cast<int>(set.members.size()));
+    }
+
+    std::vector<ex> pole_current(n, 0);
+    for (unsigned j = 0; j < n; ++j)
+        for (unsigned c = 0; c < ms; ++c) pole_current[j] += e.C(j, c) * e.circuit_currents[c];
+    std::vector<ex> flux(n, 0);
+    for (unsigned j = 0; j < n; ++j)
+        for (unsigned k = 0; k < n; ++k)
+            if (!model.V(j, k).is_zero()) flux[j] += model.V(j, k) * pole_current[k];
+
+    e.linkage.assign(ms, 0);
+    for (unsigned c = 0; c < ms; ++c)
+        for (unsigned j = 0; j < n; ++j)
+            if (!e.C(j, c).is_zero()) e.linkage[c] += e.C(j, c) * a.poles[j].turns * a.poles[j].area * flux[j];
+    // The same force law as the magnetic model (eq 13), in circuit currents.
+    for (std::size_t k = 0; k < p; ++k) {
+        ex f = 0;
+        for (unsigned j = 0; j < n; ++j)
+            if (!model.energy_diagonal_gradient[k][j].is_zero())
+                f -= model.energy_diagonal_gradient[k][j] * GiNaC::pow(flux[j], 2);
+        e.force.push_back(f);
+    }
+
+    e.operating_point = model.nominal;
+    for (unsigned c = 0; c < ms; ++c)
+        e.operating_point[e.circuit_currents[c]] =
+            el.operating_point.currents[static_cast<std::size_t>(e.circuit_sets[c])];
+    e.inductance_exact = inductance_at_nominal(model, e);
+    return e;
+}
+
+GiNaC::matrix inductance_at_nominal(const MagneticModel& model, const ElectricalModel& e) {
+    const auto ms = static_cast<unsigned>(e.circuit_currents.size());
+    GiNaC::matrix L(ms, ms);
+    // λ is linear in I_s: its coefficients are the inductances, exact in q.
+    for (unsigned r = 0; r < ms; ++r)
+        for (unsigned c = 0; c < ms; ++c)
+            L(r, c) = GiNaC::normal(e.linkage[r].diff(e.circuit_currents[c]).subs(model.nominal));
+    return L;
+}
+
+}  // namespace ambc::model

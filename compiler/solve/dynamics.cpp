@@ -1,0 +1,429 @@
+#include "solve/dynamics.hpp"
+
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "solve/nominal.hpp"
+
+namespace ambc::solve {
+
+namespace {
+
+using cd = std::complex<double>;
+constexpr double two_pi = 6.283185307179586476925286766559;
+
+std::vector<double> multiply(const std::vector<double>& a, const std::vector<double>& b) {
+    std::vector<double> r(a.size() + b.size() - 1, 0.0);
+    for (std::size_t i = 0; i < a.size(); ++i)
+        for (std::size_t j = 0; j < b.size(); ++j) r[i + j] += a[i] * b[j];
+    return r;
+}
+
+cd evaluate(const std::vector<double>& c, cd s) {
+    cd v = 0.0;
+    for (std::size_t k = c.size(); k-- > 0;) v = v * s + c[k];
+    return v;
+}
+
+// Divides numerator and denominator by the denominator's leading coefficient.
+Rational monic(Rational r) {
+    while (r.denominator.size() > 1 && r.denominator.back() == 0.0) r.denominator.pop_back();
+    const double lead = r.denominator.back();
+    for (auto& c : r.numerator) c /= lead;
+    for (auto& c : r.denominator) c /= lead;
+    r.numerator.resize(r.denominator.size(), 0.0);
+    return r;
+}
+
+bool same_polynomial(const std::vector<double>& a, const std::vector<double>& b) {
+    if (a.size() != b.size()) return false;
+    double scale = 0;
+    for (double c : a) scale = std::max(scale, std::abs(c));
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (std::abs(a[i] - b[i]) > 1e-12 * scale) return false;
+    return true;
+}
+
+// Observer canonical form of a multi-input, single-output system with one
+// common denominator: y = Σ_i (n_i / d) u_i.
+struct Miso {
+    Eigen::MatrixXd A;  // n x n
+    Eigen::MatrixXd B;  // n x inputs
+    Eigen::RowVectorXd C;
+    Eigen::RowVectorXd D;
+};
+
+Miso realise(const std::vector<double>& monic_denominator, const std::vector<std::vector<double>>& numerators) {
+    const auto n = static_cast<Eigen::Index>(monic_denominator.size() - 1);
+    const auto inputs = static_cast<Eigen::Index>(numerators.size());
+    Miso r{Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, inputs), Eigen::RowVectorXd::Zero(n),
+           Eigen::RowVectorXd::Zero(inputs)};
+    for (Eigen::Index i = 0; i < n; ++i) {
+        r.A(i, 0) = -monic_denominator[static_cast<std::size_t>(n - 1 - i)];
+        if (i + 1 < n) r.A(i, i + 1) = 1.0;
+    }
+    if (n > 0) r.C(0) = 1.0;
+    for (Eigen::Index j = 0; j < inputs; ++j) {
+        std::vector<double> b = numerators[static_cast<std::size_t>(j)];
+        b.resize(static_cast<std::size_t>(n + 1), 0.0);
+        const double direct = b[static_cast<std::size_t>(n)];
+        r.D(j) = direct;
+        for (Eigen::Index i = 0; i < n; ++i) {
+            const auto k = static_cast<std::size_t>(n - 1 - i);
+            r.B(i, j) = b[k] - direct * monic_denominator[k];
+        }
+    }
+    return r;
+}
+
+Eigen::MatrixXd block_diagonal(const Eigen::MatrixXd& block, Eigen::Index copies) {
+    Eigen::MatrixXd r = Eigen::MatrixXd::Zero(block.rows() * copies, block.cols() * copies);
+    for (Eigen::Index k = 0; k < copies; ++k) r.block(k * block.rows(), k * block.cols(), block.rows(), block.cols()) = block;
+    return r;
+}
+
+void clean(Eigen::MatrixXd& m) {
+    const double scale = m.size() ? m.cwiseAbs().maxCoeff() : 0.0;
+    for (Eigen::Index i = 0; i < m.size(); ++i)
+        if (std::abs(m.data()[i]) <= 1e-14 * scale) m.data()[i] = 0.0;
+}
+
+}  // namespace
+
+cd Rational::operator()(cd s) const { return evaluate(numerator, s) / evaluate(denominator, s); }
+
+Rational to_rational(const ir::TransferFunction& tf) {
+    Rational r;
+    for (const auto& c : tf.numerator) r.numerator.push_back(to_double(c));
+    for (const auto& c : tf.denominator) r.denominator.push_back(to_double(c));
+    return r;
+}
+
+cd EddyApproximation::sqrt_s(cd s) const {
+    cd v = gain;
+    for (std::size_t k = 0; k < zeros.size(); ++k) v *= (s + zeros[k]) / (s + poles[k]);
+    return v;
+}
+
+EddyApproximation approximate_eddy_lag(double coefficient, double band_low_hz, double band_high_hz,
+                                       std::optional<int> order, double tolerance) {
+    const double wl = two_pi * band_low_hz, wh = two_pi * band_high_hz;
+    // Oustaloup's recursive distribution, fitted over a band wider than the
+    // requested one by `margin` on each side: the pairs missing beyond the fit
+    // band cost phase roughly in proportion to fit_low/w inside it. Each order
+    // takes the margin that serves it best.
+    auto build_with = [&](int n, double margin) {
+        const double fit_low = wl / margin, fit_high = wh * margin;
+        EddyApproximation e;
+        e.coefficient = coefficient;
+        e.order = n;
+        e.band_low_hz = band_low_hz;
+        e.band_high_hz = band_high_hz;
+        const double ratio = fit_high / fit_low;
+        for (int k = 1; k <= n; ++k) {
+            // Zero and pole at a quarter and three quarters of each of the n
+            // equal log-segments: an average log-slope of 1/2.
+            e.zeros.push_back(fit_low * std::pow(ratio, (k - 0.75) / n));
+            e.poles.push_back(fit_low * std::pow(ratio, (k - 0.25) / n));
+        }
+        e.gain = 1.0;
+        const double centre = std::sqrt(fit_low * fit_high);
+        e.gain = std::sqrt(centre) / std::abs(e.sqrt_s(cd(0, centre)));
+        double worst = 0;
+        constexpr int points = 400;
+        for (int i = 0; i < points; ++i) {
+            const double w = wl * std::pow(wh / wl, static_cast<double>(i) / (points - 1));
+            const cd s(0, w);
+            const cd exact = 1.0 / (1.0 + coefficient * std::sqrt(s));
+            worst = std::max(worst, std::abs(e.lag(s) - exact) / std::abs(exact));
+        }
+        e.max_relative_error = worst;
+        return e;
+    };
+    auto build = [&](int n) {
+        EddyApproximation best;
+        for (double margin : {3.0, 10.0, 30.0, 100.0, 300.0, 1000.0, 3000.0}) {
+            auto e = build_with(n, margin);
+            if (best.order == 0 || e.max_relative_error < best.max_relative_error) best = std::move(e);
+        }
+        return best;
+    };
+    if (order) return build(*order);
+    constexpr int max_order = 40;
+    for (int n = 1; n < max_order; ++n) {
+        auto e = build(n);
+        if (e.max_relative_error <= tolerance) return e;
+    }
+    return build(max_order);
+}
+
+std::vector<cd> poles(const Eigen::MatrixXd& A) {
+    std::vector<cd> result;
+    if (A.rows() == 0) return result;
+    Eigen::EigenSolver<Eigen::MatrixXd> solver(A, false);
+    const double scale = std::max(1.0, A.cwiseAbs().maxCoeff());
+    for (Eigen::Index i = 0; i < solver.eigenvalues().size(); ++i) {
+        cd v = solver.eigenvalues()(i);
+        // Round-off of a real eigenvalue shows up as a tiny imaginary part.
+        if (std::abs(v.imag()) <= 1e-12 * scale) v = {v.real(), 0.0};
+        if (std::abs(v.real()) <= 1e-12 * scale) v = {0.0, v.imag()};
+        result.push_back(v);
+    }
+    std::sort(result.begin(), result.end(), [](cd a, cd b) {
+        if (a.real() != b.real()) return a.real() < b.real();
+        return a.imag() < b.imag();
+    });
+    return result;
+}
+
+Eigen::MatrixXcd frequency_response(const StateSpace& m, cd s) {
+    const auto n = m.A.rows();
+    if (n == 0) return m.D.cast<cd>();
+    const Eigen::MatrixXcd resolvent = s * Eigen::MatrixXcd::Identity(n, n) - m.A.cast<cd>();
+    return m.C.cast<cd>() * resolvent.partialPivLu().solve(m.B.cast<cd>()) + m.D.cast<cd>();
+}
+
+StateSpace realise(const Rational& tf) {
+    const Rational r = monic(tf);
+    const Miso miso = realise(r.denominator, {r.numerator});
+    StateSpace s;
+    s.A = miso.A;
+    s.B = miso.B;
+    s.C = miso.C;
+    s.D = miso.D;
+    return s;
+}
+
+DiscreteStateSpace discretise(const StateSpace& c, double T) {
+    const auto n = c.A.rows(), k = c.B.cols();
+    Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(n + k, n + k);
+    augmented.topLeftCorner(n, n) = c.A * T;
+    augmented.topRightCorner(n, k) = c.B * T;
+    const Eigen::MatrixXd phi = augmented.exp();
+    DiscreteStateSpace d;
+    d.A = phi.topLeftCorner(n, n);
+    d.B = phi.topRightCorner(n, k);
+    d.C = c.C;
+    d.D = c.D;
+    d.sample_time = T;
+    return d;
+}
+
+namespace {
+
+// L0 s + (1 + c' sqrt(s)) (R0 G_I + R), times G_I's denominator; and the
+// numerators of G_a and G_x over the same denominator. With G_V and G_I over
+// one denominator (the PI amplifier) it cancels, so s = 0 is no singularity.
+struct SingleAxis {
+    cd voltage, resistive, denominator;
+};
+
+SingleAxis single_axis(const ActuatorDynamics& d, double L0, double R, cd s, double c, const EddyApproximation* approx) {
+    const cd root = approx ? approx->sqrt_s(s) : std::sqrt(s);
+    const Rational gv = monic(d.voltage_gain), gi = monic(d.current_gain);
+    const cd di = evaluate(gi.denominator, s);
+    const cd resistive = d.sense_resistance * evaluate(gi.numerator, s) + R * di;
+    const cd voltage = same_polynomial(gv.denominator, gi.denominator)
+                           ? evaluate(gv.numerator, s)
+                           : evaluate(gv.numerator, s) * di / evaluate(gv.denominator, s);
+    return {voltage, resistive, L0 * s * di + (1.0 + c * root) * resistive};
+}
+
+}  // namespace
+
+cd amplifier_transconductance(const ActuatorDynamics& d, double L0, double R, cd s, double c,
+                              const EddyApproximation* approx) {
+    const auto a = single_axis(d, L0, R, s, c, approx);
+    return a.voltage / a.denominator;
+}
+
+cd stiffness_lag(const ActuatorDynamics& d, double L0, double R, cd s, double c, const EddyApproximation* approx) {
+    const auto a = single_axis(d, L0, R, s, c, approx);
+    return a.resistive / a.denominator;
+}
+
+ActuatorDynamics build_dynamics(const model::MagneticModel& model, const ElectricalNumbers& e) {
+    const auto& el = *model.actuator.electrical;
+    ActuatorDynamics d;
+    d.voltage_gain = to_rational(el.amplifier.voltage_gain);
+    d.current_gain = to_rational(el.amplifier.current_gain);
+    d.sense_resistance = to_double(el.amplifier.sense_resistance);
+    if (el.eddy_currents)
+        d.eddy = approximate_eddy_lag(to_double(el.eddy_currents->coefficient), to_double(el.eddy_currents->band_low),
+                                      to_double(el.eddy_currents->band_high), el.eddy_currents->order,
+                                      to_double(el.eddy_currents->tolerance));
+
+    const auto m = e.L.rows();
+    const auto p = static_cast<Eigen::Index>(model.dof_count);
+    const double R0 = d.sense_resistance;
+
+    // One amplifier per circuit: V = G_V V_ref − G_I (R0 I), realised over a
+    // common denominator so that a PI amplifier with G_V ∝ G_I has one state.
+    Rational gv = monic(d.voltage_gain), gi = monic(d.current_gain);
+    std::vector<double> denominator = gv.denominator;
+    std::vector<double> nv = gv.numerator, ni = gi.numerator;
+    if (!same_polynomial(gv.denominator, gi.denominator)) {
+        denominator = multiply(gv.denominator, gi.denominator);
+        nv = multiply(gv.numerator, gi.denominator);
+        ni = multiply(gi.numerator, gv.denominator);
+    }
+    for (auto& c : ni) c = -c;
+    const Miso amp = realise(denominator, {nv, ni});
+    const auto na = amp.A.rows();
+    const double dv = amp.D(0), di = -amp.D(1);  // V = C x + dv V_ref − di R0 I
+
+    // Current coordinates: the circuit currents themselves when L is regular;
+    // otherwise the modal currents of L's range as states and the null-space
+    // modes as algebraic variables (zero inductance: V = R I there).
+    const auto k0 = e.null_space.cols();
+    d.algebraic_modes = static_cast<int>(k0);
+    Eigen::MatrixXd Ur, U0 = e.null_space;
+    if (k0 == 0) {
+        Ur = Eigen::MatrixXd::Identity(m, m);
+    } else {
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(e.L);
+        const double largest = eig.eigenvalues().cwiseAbs().maxCoeff();
+        std::vector<Eigen::Index> keep;
+        for (Eigen::Index i = 0; i < m; ++i)
+            if (std::abs(eig.eigenvalues()(i)) > 1e-9 * largest) keep.push_back(i);
+        Ur.resize(m, static_cast<Eigen::Index>(keep.size()));
+        for (std::size_t i = 0; i < keep.size(); ++i) Ur.col(static_cast<Eigen::Index>(i)) = eig.eigenvectors().col(keep[i]);
+    }
+    const auto r = Ur.cols();
+    const Eigen::MatrixXd Lr = Ur.transpose() * e.L * Ur;
+    const Eigen::MatrixXd H = di * R0 * Eigen::MatrixXd::Identity(m, m) + e.R;
+
+    const auto nx = m * na + r;
+    const auto nu = m + 2 * p;
+    const Eigen::MatrixXd Ca = block_diagonal(amp.C, m);
+    const Eigen::MatrixXd Aa = block_diagonal(amp.A, m);
+    const Eigen::MatrixXd Bv = block_diagonal(amp.B.col(0), m);
+    const Eigen::MatrixXd Bi = block_diagonal(amp.B.col(1), m);  // multiplies R0 I (sign included)
+
+    // Drive S = C x_a + dv V_ref − E dq/dt, as maps of (X, u).
+    Eigen::MatrixXd Sx = Eigen::MatrixXd::Zero(m, nx), Su = Eigen::MatrixXd::Zero(m, nu);
+    Sx.leftCols(m * na) = Ca;
+    Su.leftCols(m) = dv * Eigen::MatrixXd::Identity(m, m);
+    Su.rightCols(p) = -e.E;
+    Eigen::MatrixXd Zsel = Eigen::MatrixXd::Zero(r, nx);
+    Zsel.rightCols(r) = Eigen::MatrixXd::Identity(r, r);
+
+    Eigen::MatrixXd Ix = Ur * Zsel, Iu = Eigen::MatrixXd::Zero(m, nu);
+    if (k0 > 0) {
+        const Eigen::MatrixXd M = U0.transpose() * H * U0;
+        Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
+        if (!lu.isInvertible())
+            throw std::runtime_error("the zero-inductance current modes have no resistance (R + R0 G_I(inf) singular)");
+        const Eigen::MatrixXd wx = lu.solve(U0.transpose() * (Sx - H * Ur * Zsel));
+        const Eigen::MatrixXd wu = lu.solve(U0.transpose() * Su);
+        Ix += U0 * wx;
+        Iu += U0 * wu;
+    }
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lr(Lr);
+    const Eigen::MatrixXd zx = lr.solve(Ur.transpose() * (Sx - H * Ix));
+    const Eigen::MatrixXd zu = lr.solve(Ur.transpose() * (Su - H * Iu));
+    // dx_a/dt = A_a x_a + B_v V_ref + B_i (R0 I); B_i carries G_I's minus sign.
+    Eigen::MatrixXd ax = R0 * Bi * Ix;
+    ax.leftCols(m * na) += Aa;
+    Eigen::MatrixXd au = R0 * Bi * Iu;
+    au.leftCols(m) += Bv;
+
+    StateSpace& s = d.actuator;
+    s.A.resize(nx, nx);
+    s.A << ax, zx;
+    s.B.resize(nx, nu);
+    s.B << au, zu;
+    Eigen::MatrixXd Fx = e.Ki * Ix, Fu = e.Ki * Iu;
+    Fu.middleCols(m, p) -= e.Kx;
+    s.C.resize(p + m, nx);
+    s.C << Fx, Ix;
+    s.D.resize(p + m, nu);
+    s.D << Fu, Iu;
+    for (auto* mat : {&s.A, &s.B, &s.C, &s.D}) clean(*mat);
+
+    const auto& dofs = model.actuator.dofs;
+    for (Eigen::Index c = 0; c < m; ++c)
+        for (Eigen::Index i = 0; i < na; ++i)
+            s.states.push_back("amplifier " + std::to_string(c + 1) + " state " + std::to_string(i + 1));
+    for (Eigen::Index i = 0; i < r; ++i)
+        s.states.push_back(k0 == 0 ? "I" + std::to_string(i + 1) : "current mode " + std::to_string(i + 1));
+    for (Eigen::Index c = 0; c < m; ++c) s.inputs.push_back("Vref" + std::to_string(c + 1));
+    for (const auto& dof : dofs) s.inputs.push_back(dof.name);
+    for (const auto& dof : dofs) s.inputs.push_back("d" + dof.name + "/dt");
+    for (const auto& dof : dofs) s.outputs.push_back("F_" + dof.name);
+    for (Eigen::Index c = 0; c < m; ++c) s.outputs.push_back("I" + std::to_string(c + 1));
+    d.actuator_poles = poles(s.A);
+
+    if (el.plant) {
+        Eigen::VectorXd inertia(p);
+        for (Eigen::Index k = 0; k < p; ++k) inertia(k) = to_double(el.plant->inertia[static_cast<std::size_t>(k)]);
+        const Eigen::MatrixXd Minv = inertia.cwiseInverse().asDiagonal();
+        const auto nxp = nx + 2 * p, nup = m + p;
+        StateSpace pl;
+        pl.A = Eigen::MatrixXd::Zero(nxp, nxp);
+        pl.B = Eigen::MatrixXd::Zero(nxp, nup);
+        pl.A.topLeftCorner(nx, nx) = s.A;
+        pl.A.block(0, nx, nx, p) = s.B.middleCols(m, p);
+        pl.A.block(0, nx + p, nx, p) = s.B.rightCols(p);
+        pl.B.topLeftCorner(nx, m) = s.B.leftCols(m);
+        pl.A.block(nx, nx + p, p, p) = Eigen::MatrixXd::Identity(p, p);
+        const Eigen::MatrixXd Fc = s.C.topRows(p), Fd = s.D.topRows(p);
+        pl.A.block(nx + p, 0, p, nx) = Minv * Fc;
+        pl.A.block(nx + p, nx, p, p) = Minv * Fd.middleCols(m, p);
+        pl.A.block(nx + p, nx + p, p, p) = Minv * Fd.rightCols(p);
+        pl.B.block(nx + p, 0, p, m) = Minv * Fd.leftCols(m);
+        pl.B.block(nx + p, m, p, p) = Minv;
+        pl.C = Eigen::MatrixXd::Zero(p + m + p, nxp);
+        pl.D = Eigen::MatrixXd::Zero(p + m + p, nup);
+        pl.C.block(0, nx, p, p) = Eigen::MatrixXd::Identity(p, p);
+        for (int block = 0; block < 2; ++block) {  // I, then F: the actuator's outputs with q, dq/dt now states
+            const Eigen::Index row = block == 0 ? p : p + m;
+            const Eigen::Index from = block == 0 ? p : 0;
+            const Eigen::Index rows = block == 0 ? m : p;
+            pl.C.block(row, 0, rows, nx) = s.C.middleRows(from, rows);
+            pl.C.block(row, nx, rows, p) = s.D.block(from, m, rows, p);
+            pl.C.block(row, nx + p, rows, p) = s.D.block(from, m + p, rows, p);
+            pl.D.block(row, 0, rows, m) = s.D.block(from, 0, rows, m);
+        }
+        for (auto* mat : {&pl.A, &pl.B, &pl.C, &pl.D}) clean(*mat);
+        pl.states = s.states;
+        for (const auto& dof : dofs) pl.states.push_back(dof.name);
+        for (const auto& dof : dofs) pl.states.push_back("d" + dof.name + "/dt");
+        for (Eigen::Index c = 0; c < m; ++c) pl.inputs.push_back("Vref" + std::to_string(c + 1));
+        for (const auto& dof : dofs) pl.inputs.push_back("Fext_" + dof.name);
+        for (const auto& dof : dofs) pl.outputs.push_back(dof.name);
+        for (Eigen::Index c = 0; c < m; ++c) pl.outputs.push_back("I" + std::to_string(c + 1));
+        for (const auto& dof : dofs) pl.outputs.push_back("F_" + dof.name);
+        d.plant_poles = poles(pl.A);
+        d.plant = std::move(pl);
+    }
+
+    if (el.amplifier.sample_rate) {
+        const double T = 1.0 / to_double(*el.amplifier.sample_rate);
+        d.actuator_discrete = discretise(d.actuator, T);
+        if (d.plant) d.plant_discrete = discretise(*d.plant, T);
+    }
+
+    if (el.amplifier.bus_voltage) {
+        const double bus = to_double(*el.amplifier.bus_voltage);
+        for (Eigen::Index k = 0; k < p; ++k) {
+            // The motion that closes the nearest gap: the paper's |x| = g0.
+            double amplitude = std::numeric_limits<double>::infinity();
+            for (std::size_t j = 0; j < model.pole_count; ++j) {
+                const double slope = std::abs(to_double(model.gap_gradient[static_cast<std::size_t>(k)][j].subs(model.nominal)));
+                const double gap = to_double(model.gaps[j].subs(model.nominal));
+                if (slope > 0) amplitude = std::min(amplitude, gap / slope);
+            }
+            const double emf = e.E.col(k).cwiseAbs().maxCoeff();  // V per unit velocity
+            d.voltage_limit_amplitude.push_back(amplitude);
+            d.voltage_limit_hz.push_back(emf > 0 ? bus / (emf * amplitude) / two_pi : std::numeric_limits<double>::infinity());
+        }
+    }
+    return d;
+}
+
+}  // namespace ambc::solve

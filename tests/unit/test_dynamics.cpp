@@ -1,0 +1,389 @@
+// The electrical and dynamic model against the dynamics paper (Maslen, Knospe
+// & Zhu, §II-IV, Table I) and the power paper's §6 (eq 29-34), each number
+// also checked along a second code path: finite differences of the nonlinear
+// force and flux linkage, and the n-axis transfer matrices of eq 35 solved
+// directly at each frequency.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+#include "pipeline.hpp"
+#include "solve/nominal.hpp"
+#include "spec/spec_reader.hpp"
+
+namespace {
+
+using cd = std::complex<double>;
+constexpr double pi = 3.14159265358979323846;
+const double mu0 = 4e-7 * pi;
+
+std::string read_text(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+std::string replace_all(std::string text, const std::string& from, const std::string& to) {
+    for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+        text.replace(at, from.size(), to);
+    return text;
+}
+
+struct Compiled {
+    ambc::model::MagneticModel model;
+    ambc::ElectricalStage stage;
+};
+
+Compiled compile_text(const std::string& text) {
+    Compiled c;
+    c.model = ambc::model::derive(ambc::spec::read_spec_text(text, "test.yaml"));
+    c.stage = *ambc::derive_electrical_stage(c.model);
+    return c;
+}
+
+const std::string thrust_text = read_text(std::string(AMBC_SOURCE_DIR) + "/specs/thrust.yaml");
+// The paper's K_i = 1157 N/A takes the outer annulus as the gap area of both poles.
+const std::string thrust_outer_text = replace_all(thrust_text, "area: A_inner", "area: A_outer");
+
+// Table I by hand: B_b = μ0 N I_b / (2 g0), K_i = 2 A B_b N / g0, K_x = −4 A B_b² / (μ0 g0) (eq 21),
+// L0 = μ0 N² A / (2 g0) (eq 13), with A the outer annulus.
+const double outer_area = pi * (0.1012 * 0.1012 - 0.09083 * 0.09083);
+const double bias_flux = mu0 * 145 * 7 / (2 * 1e-3);
+
+// Force perturbation for a differential command V_ref = (+u, −u) of eq 11, per unit u.
+cd differential_force(const ambc::solve::StateSpace& s, cd freq) {
+    const Eigen::MatrixXcd h = ambc::solve::frequency_response(s, freq);
+    return h(0, 0) - h(0, 1);
+}
+
+double frequency_of_phase(const std::function<cd(cd)>& g, double target_deg, double lo_hz, double hi_hz) {
+    auto phase = [&](double f) { return std::arg(g(cd(0, 2 * pi * f))) * 180 / pi; };
+    for (int i = 0; i < 100; ++i) {
+        const double mid = std::sqrt(lo_hz * hi_hz);
+        (phase(mid) > target_deg ? lo_hz : hi_hz) = mid;
+    }
+    return std::sqrt(lo_hz * hi_hz);
+}
+
+TEST(ThrustBearing, KiKxAndL0MatchTableIWithTheOuterAnnulus) {
+    const auto c = compile_text(thrust_outer_text);
+    const auto& e = c.stage.numbers;
+    ASSERT_EQ(e.Ki.rows(), 1);
+    ASSERT_EQ(e.Ki.cols(), 2);
+    // i = (I1 − I2)/2 (eq 18): dF/di = dF/dI1 − dF/dI2.
+    const double ki = e.Ki(0, 0) - e.Ki(0, 1);
+    EXPECT_NEAR(ki, 1157.0, 1.0);
+    EXPECT_NEAR(ki, 2 * outer_area * bias_flux * 145 / 1e-3, 1e-9 * ki);
+    EXPECT_NEAR(e.Kx(0, 0), -8.10e6, 0.01e6);
+    EXPECT_NEAR(e.Kx(0, 0), -4 * outer_area * bias_flux * bias_flux / (mu0 * 1e-3), 1e-9 * 8.1e6);
+    EXPECT_NEAR(e.L(0, 0), 0.0826, 0.00005);
+    EXPECT_NEAR(e.L(0, 0), mu0 * 145 * 145 * outer_area / (2 * 1e-3), 1e-12);
+    EXPECT_DOUBLE_EQ(e.L(0, 1), 0.0);  // two magnets, two iron circuits: no mutual inductance
+    EXPECT_DOUBLE_EQ(e.R(0, 0), 0.232);
+    std::cout << "outer annulus: Ki = " << ki << " N/A, Kx = " << e.Kx(0, 0) << " N/m, L0 = " << e.L(0, 0) << " H\n";
+}
+
+TEST(ThrustBearing, TrueAnnuliDifferFromThePaperByTheirAreaRatio) {
+    const auto c = compile_text(thrust_text);
+    const auto& e = c.stage.numbers;
+    const double ki = e.Ki(0, 0) - e.Ki(0, 1);
+    const double inner_area = pi * (0.06832 * 0.06832 - 0.05169 * 0.05169);
+    // Two gaps in series, each of its own area: flux density in the outer gap
+    // sets the force on it, and so on. The inductance is N² μ0/(g0/A_i + g0/A_o).
+    EXPECT_NEAR(e.L(0, 0), mu0 * 145 * 145 / (1e-3 / inner_area + 1e-3 / outer_area), 1e-12);
+    EXPECT_NEAR(ki / 1157.0, 1.0, 0.003);
+    std::cout << "true annuli (A_inner = " << inner_area << ", A_outer = " << outer_area << "): Ki = " << ki
+              << " N/A, Kx = " << e.Kx(0, 0) << " N/m, L = " << e.L(0, 0) << " H\n";
+}
+
+// Ki, Kx from the symbolic derivatives against central differences of the
+// magnetic model's nonlinear force F(Î, q) (the other code path: it is built
+// from the independent currents and the coil basis K, not the circuits).
+void expect_gains_match_finite_differences(const Compiled& c) {
+    const auto& m = c.model;
+    const auto& e = c.stage.numbers;
+    const Eigen::MatrixXd T = e.circuits_from_independent;  // I_s = T Î
+    const Eigen::VectorXd bias_hat = T.completeOrthogonalDecomposition().solve(e.bias);
+    auto force = [&](const Eigen::VectorXd& ihat, const Eigen::VectorXd& q) {
+        GiNaC::exmap at;
+        for (std::size_t k = 0; k < m.currents.size(); ++k) at[m.currents[k]] = ihat(static_cast<Eigen::Index>(k));
+        for (std::size_t k = 0; k < m.position.size(); ++k)
+            at[m.position[k]] = GiNaC::ex_to<GiNaC::numeric>(m.nominal.at(m.position[k]).evalf()).to_double() +
+                                q(static_cast<Eigen::Index>(k));
+        Eigen::VectorXd f(static_cast<Eigen::Index>(m.dof_count));
+        for (std::size_t k = 0; k < m.dof_count; ++k) f(static_cast<Eigen::Index>(k)) = ambc::solve::to_double(m.force[k].subs(at));
+        return f;
+    };
+    const auto p = static_cast<Eigen::Index>(m.dof_count);
+    const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(p);
+    for (Eigen::Index k = 0; k < bias_hat.size(); ++k) {
+        const double h = 1e-4;
+        Eigen::VectorXd up = bias_hat, down = bias_hat;
+        up(k) += h;
+        down(k) -= h;
+        const Eigen::VectorXd fd = (force(up, q0) - force(down, q0)) / (2 * h);
+        for (Eigen::Index j = 0; j < p; ++j)
+            EXPECT_NEAR(e.Ki_independent(j, k), fd(j), 1e-6 * (1 + e.Ki_independent.cwiseAbs().maxCoeff()))
+                << "dF_" << j << "/dI_" << k;
+    }
+    for (Eigen::Index k = 0; k < p; ++k) {
+        const double h = 1e-8;
+        Eigen::VectorXd up = q0, down = q0;
+        up(k) += h;
+        down(k) -= h;
+        const Eigen::VectorXd fd = -(force(bias_hat, up) - force(bias_hat, down)) / (2 * h);
+        for (Eigen::Index j = 0; j < p; ++j)
+            EXPECT_NEAR(e.Kx(j, k), fd(j), 1e-5 * (1 + e.Kx.cwiseAbs().maxCoeff())) << "Kx(" << j << "," << k << ")";
+    }
+}
+
+TEST(ThrustBearing, GainsMatchFiniteDifferencesOfTheForce) { expect_gains_match_finite_differences(compile_text(thrust_outer_text)); }
+
+// The back-EMF coefficient E = ∂λ/∂q and L = ∂λ/∂I against central differences
+// of the flux linkage λ_c = Σ_j C_jc N_j A_j B_j computed from the magnetic
+// model's flux B(Î, q).
+TEST(ThrustBearing, BackEmfAndInductanceMatchFiniteDifferencesOfTheLinkage) {
+    const auto c = compile_text(thrust_outer_text);
+    const auto& m = c.model;
+    const auto& e = c.stage.numbers;
+    auto linkage = [&](const Eigen::VectorXd& is, double z) {
+        GiNaC::exmap at;
+        for (std::size_t k = 0; k < m.currents.size(); ++k) at[m.currents[k]] = is(static_cast<Eigen::Index>(k));
+        at[m.position[0]] = z;
+        Eigen::VectorXd lambda = Eigen::VectorXd::Zero(2);
+        for (unsigned j = 0; j < 4; ++j) {
+            const double b = ambc::solve::to_double(m.flux[j].subs(at));
+            const auto& pole = m.actuator.poles[j];
+            for (unsigned s = 0; s < 2; ++s)
+                lambda(s) += GiNaC::ex_to<GiNaC::numeric>(c.stage.model.C(j, s)).to_double() *
+                             ambc::solve::to_double(pole.turns * pole.area) * b;
+        }
+        return lambda;
+    };
+    const Eigen::VectorXd bias = e.bias;
+    const double h = 1e-7;
+    const Eigen::VectorXd fd_e = (linkage(bias, h) - linkage(bias, -h)) / (2 * h);
+    for (Eigen::Index s = 0; s < 2; ++s) EXPECT_NEAR(e.E(s, 0), fd_e(s), 1e-6 * std::abs(e.E(s, 0)));
+    // For one axis: E = L0 I_b / g0 = −K_x L0 / K_i (the back-EMF behind G_x of eq 15).
+    EXPECT_NEAR(e.E(0, 0), e.L(0, 0) * 7 / 1e-3, 1e-9 * e.E(0, 0));
+    EXPECT_NEAR(e.E(0, 0) - e.E(1, 0), -e.Kx(0, 0) * e.L(0, 0) / ((e.Ki(0, 0) - e.Ki(0, 1)) / 2), 1e-6 * e.E(0, 0));
+    for (Eigen::Index s = 0; s < 2; ++s) {
+        Eigen::VectorXd up = bias, down = bias;
+        up(s) += 1e-3;
+        down(s) -= 1e-3;
+        const Eigen::VectorXd col = (linkage(up, 0) - linkage(down, 0)) / 2e-3;
+        for (Eigen::Index r = 0; r < 2; ++r) EXPECT_NEAR(e.L(r, s), col(r), 1e-9);
+    }
+}
+
+TEST(ThrustBearing, AmplifierDcTransconductanceAndPhaseAt400Hz) {
+    const auto c = compile_text(thrust_outer_text);
+    const auto& d = c.stage.dynamics;
+    const double L0 = c.stage.numbers.L(0, 0), R = c.stage.numbers.R(0, 0);
+    // DC: G_a(0) = G_V/(R0 G_I + R) -> 1.5 A/V as s -> 0 (the 1/s cancels).
+    EXPECT_NEAR(std::abs(ambc::solve::amplifier_transconductance(d, L0, R, 0.0)), 1.5, 1e-12);
+    // The same from the state space: I1 per V_ref1 at s = 0.
+    const Eigen::MatrixXcd dc = ambc::solve::frequency_response(d.actuator, 0.0);
+    EXPECT_NEAR(dc(1, 0).real(), 1.5, 1e-9);  // outputs [F, I1, I2], inputs [Vref1, Vref2, z, dz/dt]
+    EXPECT_NEAR(dc(1, 1).real(), 0.0, 1e-12);
+    const double f45 = frequency_of_phase(
+        [&](cd s) { return ambc::solve::amplifier_transconductance(d, L0, R, s); }, -45, 10, 10000);
+    ASSERT_TRUE(d.eddy.has_value());
+    const double cprime = d.eddy->coefficient;
+    EXPECT_NEAR(cprime, mu0 * outer_area * 0.015 / (2 * 1e-3), 1e-15);
+    const double f45_eddy = frequency_of_phase(
+        [&](cd s) { return ambc::solve::amplifier_transconductance(d, L0, R, s, cprime); }, -45, 10, 10000);
+    const double f45_eddy_rational = frequency_of_phase(
+        [&](cd s) { return ambc::solve::amplifier_transconductance(d, L0, R, s, cprime, &*d.eddy); }, -45, 10,
+        10000);
+    std::cout << "G_a phase -45 deg at " << f45 << " Hz, with eddy currents " << f45_eddy << " Hz (fractional), "
+              << f45_eddy_rational << " Hz (rational, order " << d.eddy->order << ", max rel. error "
+              << d.eddy->max_relative_error << ")\n";
+    EXPECT_NEAR(f45, 400, 20);  // "about 400 Hz" (§III-A)
+    EXPECT_NEAR(f45_eddy, 400, 20);
+    EXPECT_NEAR(f45_eddy_rational, f45_eddy, 0.01 * f45_eddy);
+    // The differential force per unit command is K_i G_a(s) (eq 22) at every frequency.
+    const double ki = c.stage.numbers.Ki(0, 0) - c.stage.numbers.Ki(0, 1);
+    for (double f : {1.0, 50.0, 400.0, 3000.0}) {
+        const cd s(0, 2 * pi * f);
+        const cd expected = ki * ambc::solve::amplifier_transconductance(d, L0, R, s);
+        EXPECT_LT(std::abs(differential_force(d.actuator, s) - expected), 1e-9 * std::abs(expected)) << f << " Hz";
+    }
+}
+
+// Eq 22: the position-to-force path of the n-axis state space (q and dq/dt =
+// s q together) is −K_x G_x(s) with G_x of eq 15, derived from eq 1-4.
+TEST(ThrustBearing, StiffnessIsBandLimitedByGx) {
+    const auto c = compile_text(thrust_outer_text);
+    const auto& d = c.stage.dynamics;
+    const auto& e = c.stage.numbers;
+    const double L0 = e.L(0, 0), R = e.R(0, 0);
+    for (double f : {0.0, 1.0, 100.0, 400.0, 2000.0, 20000.0}) {
+        const cd s(0, 2 * pi * f);
+        const Eigen::MatrixXcd h = ambc::solve::frequency_response(d.actuator, s);
+        const cd force_per_z = h(0, 2) + s * h(0, 3);
+        const cd expected = -e.Kx(0, 0) * ambc::solve::stiffness_lag(d, L0, R, s);
+        EXPECT_LT(std::abs(force_per_z - expected), 1e-9 * std::abs(e.Kx(0, 0))) << f << " Hz";
+    }
+    EXPECT_NEAR(std::abs(ambc::solve::stiffness_lag(d, L0, R, 0.0)), 1.0, 1e-12);  // G_x(0) = 1
+}
+
+TEST(ThrustBearing, EddyApproximationMeetsItsStatedBound) {
+    for (int order : {2, 4, 6}) {
+        const auto approx = ambc::solve::approximate_eddy_lag(0.05, 1, 10000, order, 0.01);
+        std::cout << "eddy lag, c' = 0.05: order " << order << " max relative error " << approx.max_relative_error << "\n";
+    }
+    const auto chosen = ambc::solve::approximate_eddy_lag(0.05, 1, 10000, std::nullopt, 1e-3);
+    EXPECT_LE(chosen.max_relative_error, 1e-3);
+    const auto smaller = ambc::solve::approximate_eddy_lag(0.05, 1, 10000, chosen.order - 1, 1e-3);
+    EXPECT_GT(smaller.max_relative_error, 1e-3);  // the smallest order that meets the bound
+    // The bound is measured: check it independently at frequencies off its grid.
+    for (double f = 1.07; f < 10000; f *= 1.37) {
+        const cd s(0, 2 * pi * f);
+        const cd exact = 1.0 / (1.0 + 0.05 * std::sqrt(s));
+        EXPECT_LE(std::abs(chosen.lag(s) - exact) / std::abs(exact), 1.05 * chosen.max_relative_error) << f;
+    }
+}
+
+// §II-A: 34 kg, 15000 V/m sensor, G_c(s); V_ref = ±G_c·(−15000 z).
+std::vector<cd> closed_loop_poles(const ambc::solve::StateSpace& plant) {
+    const ambc::solve::Rational gc{{1, 0.8, 0.00096}, {0, 1, 0.00064, 8e-8}};
+    const auto ctrl = ambc::solve::realise(gc);
+    const auto np = plant.A.rows(), nc = ctrl.A.rows();
+    // Controller input e = −15000 z; output u; V_ref = (u, −u).
+    const Eigen::RowVectorXd z_row = plant.C.row(0);  // outputs [z, I1, I2, F]
+    EXPECT_DOUBLE_EQ(plant.D.row(0).cwiseAbs().sum(), 0.0);
+    const Eigen::Vector2d split(1.0, -1.0);
+    const Eigen::MatrixXd Bv = plant.B.leftCols(2) * split;
+    Eigen::MatrixXd A(np + nc, np + nc);
+    A.topLeftCorner(np, np) = plant.A + Bv * ctrl.D(0, 0) * (-15000.0) * z_row;
+    A.topRightCorner(np, nc) = Bv * ctrl.C;
+    A.bottomLeftCorner(nc, np) = ctrl.B * (-15000.0) * z_row;
+    A.bottomRightCorner(nc, nc) = ctrl.A;
+    return ambc::solve::poles(A);
+}
+
+void expect_poles_near(const std::vector<cd>& computed, const std::vector<cd>& paper, const std::string& which) {
+    std::cout << which << " closed-loop poles:";
+    for (const auto& p : computed) std::cout << " " << p;
+    std::cout << "\n";
+    for (const auto& expected : paper) {
+        double best = 1e300;
+        for (const auto& p : computed) best = std::min(best, std::abs(p - expected));
+        EXPECT_LE(best, 0.01 * std::abs(expected)) << which << ": paper pole " << expected;
+    }
+}
+
+TEST(ThrustBearing, ClosedLoopWithGxIsStableAndMatchesThePaper) {
+    const auto c = compile_text(thrust_outer_text);
+    ASSERT_TRUE(c.stage.dynamics.plant.has_value());
+    const auto poles = closed_loop_poles(*c.stage.dynamics.plant);
+    for (const auto& p : poles) EXPECT_LT(p.real(), 0.0) << p;
+    expect_poles_near(poles, {-5500, -3800, -2493, -1062, {-44.1, 719}, {-44.1, -719}, -2.05}, "K_x G_x(s)");
+}
+
+// The static model F = K_i G_a V_c − K_x x: no back-EMF, so the stiffness
+// has no amplifier lag. Built by the same code with E = 0.
+TEST(ThrustBearing, ClosedLoopWithStaticKxIsUnstableAndMatchesThePaper) {
+    auto c = compile_text(thrust_outer_text);
+    auto numbers = c.stage.numbers;
+    numbers.E.setZero();
+    const auto d = ambc::solve::build_dynamics(c.model, numbers);
+    const auto poles = closed_loop_poles(*d.plant);
+    bool unstable = false;
+    for (const auto& p : poles) unstable = unstable || p.real() > 0;
+    EXPECT_TRUE(unstable);
+    expect_poles_near(poles, {-5543, -3846, -1126, {7.35, 696}, {7.35, -696}, -2.05}, "static K_x");
+}
+
+std::string quad4_text(const std::string& extra_coils) {
+    return read_text(std::string(AMBC_SOURCE_DIR) + "/specs/quad4.yaml") + "coils:\n  resistance: 0.5\n" + extra_coils +
+           "amplifier:\n  voltage_gain: 10*(100*s + 300)/s\n  current_gain: (100*s + 300)/(0.5*s)\n"
+           "  sense_resistance: 0.5\noperating_point:\n  currents: [1, 2, 3, 4]\n";
+}
+
+// Power paper eq 30: L = (N² a μ0/g0)·(I − 11'/4), eigenvalues {1,1,1,0}·N² a μ0/g0, exactly.
+TEST(FourPole, InductanceIsEq30ExactlyAndTheRingOfEq33DiagonalisesIt) {
+    const auto c = compile_text(quad4_text(""));
+    const GiNaC::ex unit = GiNaC::numeric(200 * 200) * GiNaC::numeric(491, 1000000) * 4 * GiNaC::Pi / 10000000 /
+                           GiNaC::numeric(1, 1000);
+    const auto& L = c.stage.model.inductance_exact;
+    for (unsigned r = 0; r < 4; ++r)
+        for (unsigned s = 0; s < 4; ++s) {
+            const GiNaC::ex expected = r == s ? GiNaC::numeric(3, 4) : GiNaC::numeric(-1, 4);
+            EXPECT_TRUE((L(r, s) / unit - expected).normal().is_zero()) << r << "," << s << ": " << L(r, s);
+        }
+    const auto& e = c.stage.numbers;
+    const double u = ambc::solve::to_double(unit);
+    EXPECT_NEAR(e.inductance_eigenvalues(0), 0.0, 1e-15);
+    for (int i = 1; i < 4; ++i) EXPECT_NEAR(e.inductance_eigenvalues(i), u, 1e-12 * u);
+    ASSERT_EQ(e.null_space.cols(), 1);
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(e.null_space(i, 0), 0.5, 1e-12);
+    ASSERT_TRUE(e.ring_applicable);
+    EXPECT_NEAR(e.ring_inductance, u / 4, 1e-12 * u);  // eq 33: l_p = (1/n) a μ0 N²/g0
+    EXPECT_TRUE(e.ring_decouples);
+    for (int r = 0; r < 4; ++r) EXPECT_NEAR(e.L_with_ring(r, r), u, 1e-12 * u);  // eq 34
+    EXPECT_EQ(c.stage.dynamics.algebraic_modes, 1);
+    expect_gains_match_finite_differences(c);
+}
+
+// A singular L (8 independent coils on one stator node): the state space keeps
+// L's range as states and solves the zero-inductance mode algebraically. Its
+// frequency response must equal eq 35 solved directly,
+// I = (L s + R + R0 G_I)⁻¹ (G_V V_ref − E s q), where L s + R + R0 G_I is regular.
+TEST(EightPole, SingularInductanceIsReducedAndMatchesEq35) {
+    std::string text = read_text(std::string(AMBC_SOURCE_DIR) + "/specs/radial8.yaml");
+    text += "coils:\n  resistance: 0.8\n"
+            "amplifier:\n  voltage_gain: 2*(150*s + 400)/s\n  current_gain: (150*s + 400)/(0.8*s)\n"
+            "  sense_resistance: 0.8\n  sample_rate: 10000\n"
+            "operating_point:\n  currents: [3, 1, 2, 1, 3, 1, 2, 1]\nplant:\n  inertia: [5, 5]\n";
+    const auto c = compile_text(text);
+    const auto& e = c.stage.numbers;
+    const auto& d = c.stage.dynamics;
+    EXPECT_EQ(e.null_space.cols(), 1);
+    EXPECT_EQ(d.algebraic_modes, 1);
+    EXPECT_EQ(d.actuator.A.rows(), 8 + 7);  // one amplifier state per circuit, 7 current modes
+    EXPECT_TRUE(d.actuator.A.allFinite() && d.actuator.B.allFinite() && d.actuator.D.allFinite());
+    EXPECT_TRUE(d.plant_discrete->A.allFinite());
+    const double R0 = d.sense_resistance;
+    for (double f : {3.0, 100.0, 1000.0, 10000.0}) {
+        const cd s(0, 2 * pi * f);
+        const Eigen::MatrixXcd Z = e.L.cast<cd>() * s + e.R.cast<cd>() +
+                                   R0 * d.current_gain(s) * Eigen::MatrixXcd::Identity(8, 8);
+        const Eigen::MatrixXcd Ga = Z.partialPivLu().solve(d.voltage_gain(s) * Eigen::MatrixXcd::Identity(8, 8));
+        const Eigen::MatrixXcd Gq = -Z.partialPivLu().solve(e.E.cast<cd>() * s);
+        const Eigen::MatrixXcd h = ambc::solve::frequency_response(d.actuator, s);
+        // outputs [F_x, F_y, I1..I8], inputs [Vref1..8, x, y, dx/dt, dy/dt]
+        const Eigen::MatrixXcd I_per_v = h.block(2, 0, 8, 8);
+        const Eigen::MatrixXcd I_per_q = h.block(2, 8, 8, 2) + s * h.block(2, 10, 8, 2);
+        EXPECT_LT((I_per_v - Ga).norm(), 1e-9 * Ga.norm()) << f << " Hz";
+        EXPECT_LT((I_per_q - Gq).norm(), 1e-9 * (1 + Gq.norm())) << f << " Hz";
+        // eq 38 with the G_a kept in the x-term: F = K_i G_a V + (K_i Z⁻¹(−E s) − K_x) q
+        const Eigen::MatrixXcd F_per_q = h.block(0, 8, 2, 2) + s * h.block(0, 10, 2, 2);
+        const Eigen::MatrixXcd expected = e.Ki.cast<cd>() * Gq - e.Kx.cast<cd>();
+        EXPECT_LT((F_per_q - expected).norm(), 1e-9 * expected.norm()) << f << " Hz";
+    }
+    expect_gains_match_finite_differences(c);
+}
+
+TEST(ThrustBearing, DiscretisationMatchesTheContinuousModelAtTheSamples) {
+    const auto c = compile_text(thrust_outer_text);
+    const auto& d = c.stage.dynamics;
+    ASSERT_TRUE(d.plant_discrete.has_value());
+    // Poles map as exp(p T).
+    const auto discrete = ambc::solve::poles(d.plant_discrete->A);
+    for (const auto& p : d.plant_poles) {
+        const cd z = std::exp(p * d.plant_discrete->sample_time);
+        double best = 1e300;
+        for (const auto& q : discrete) best = std::min(best, std::abs(q - z));
+        EXPECT_LT(best, 1e-8) << p;
+    }
+}
+
+}  // namespace
