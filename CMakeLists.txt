@@ -32,9 +32,11 @@ target_compile_features(ambc_runtime INTERFACE cxx_std_17)
 # ambc never looks for files next to itself.
 file(GLOB AMBC_TEMPLATES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/templates/*.mustache)
 set(AMBC_TEMPLATE_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/embedded_templates.cpp)
+# A ';' list would reach the script as one space-separated path; '|' survives the command line.
+string(REPLACE ";" "|" AMBC_TEMPLATE_LIST "${AMBC_TEMPLATES}")
 add_custom_command(
   OUTPUT ${AMBC_TEMPLATE_SOURCE}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${AMBC_TEMPLATE_SOURCE} -DTEMPLATES="${AMBC_TEMPLATES}"
+  COMMAND ${CMAKE_COMMAND} -DOUT=${AMBC_TEMPLATE_SOURCE} -DTEMPLATES="${AMBC_TEMPLATE_LIST}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_templates.cmake
   DEPENDS ${AMBC_TEMPLATES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_templates.cmake
   COMMENT "Embedding emitter templates")

@@ -1,5 +1,6 @@
 #include "pipeline.hpp"
 
+#include "emit/dynamics_emitter.hpp"
 #include "emit/json_report.hpp"
 #include "spec/spec_reader.hpp"
 
@@ -26,7 +27,11 @@ std::vector<emit::GeneratedFile> generate_files(const Compilation& compilation) 
     std::vector<emit::GeneratedFile> files;
     files.push_back(emit::emit_header(compilation.model, compilation.nominal));
     const auto& name = compilation.model.actuator.name;
-    files.push_back({name + "/" + name + ".json", emit::json_report(compilation.model, compilation.nominal).dump(2) + "\n"});
+    const solve::ElectricalStage* electrical = compilation.electrical ? &*compilation.electrical : nullptr;
+    files.push_back({name + "/" + name + ".json",
+                     emit::json_report(compilation.model, compilation.nominal, electrical).dump(2) + "\n"});
+    if (electrical)
+        for (auto& file : emit::emit_dynamics(compilation.model, *electrical)) files.push_back(std::move(file));
     return files;
 }
 

@@ -16,12 +16,7 @@
 
 namespace ambc {
 
-// The electrical and dynamic model: only for specs with an `amplifier`.
-struct ElectricalStage {
-    model::ElectricalModel model;
-    solve::ElectricalNumbers numbers;
-    solve::ActuatorDynamics dynamics;
-};
+using solve::ElectricalStage;
 
 struct Compilation {
     model::MagneticModel model;

@@ -2,6 +2,7 @@
 
 #include "ambc_version.hpp"
 #include "emit/canonical_printer.hpp"
+#include "emit/dynamics_emitter.hpp"
 
 namespace ambc::emit {
 
@@ -21,7 +22,8 @@ json rows(const Eigen::MatrixXd& m) {
 
 }  // namespace
 
-json json_report(const model::MagneticModel& model, const solve::NominalModel& nominal) {
+json json_report(const model::MagneticModel& model, const solve::NominalModel& nominal,
+                 const solve::ElectricalStage* electrical) {
     const auto& a = model.actuator;
     json report;
     report["name"] = a.name;
@@ -87,6 +89,7 @@ json json_report(const model::MagneticModel& model, const solve::NominalModel& n
     }
     report["X"] = x;
     report["dX"] = dx;
+    if (electrical) add_dynamics_json(report, model, *electrical);
     return report;
 }
 

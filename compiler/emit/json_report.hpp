@@ -5,11 +5,14 @@
 #include <nlohmann/json.hpp>
 
 #include "model/magnetic_model.hpp"
+#include "solve/dynamics.hpp"
 #include "solve/nominal.hpp"
 
 namespace ambc::emit {
 
 // Keys keep their insertion order so the printed report is deterministic.
-nlohmann::ordered_json json_report(const model::MagneticModel& model, const solve::NominalModel& nominal);
+// With an electrical stage, the dynamic model's keys follow (emit/dynamics_emitter.hpp).
+nlohmann::ordered_json json_report(const model::MagneticModel& model, const solve::NominalModel& nominal,
+                                   const solve::ElectricalStage* electrical = nullptr);
 
 }  // namespace ambc::emit

@@ -110,4 +110,11 @@ std::complex<double> amplifier_transconductance(const ActuatorDynamics& d, doubl
 std::complex<double> stiffness_lag(const ActuatorDynamics& d, double L0, double R, std::complex<double> s,
                                    double eddy_coefficient = 0.0, const EddyApproximation* sqrt_approx = nullptr);
 
+// The electrical and dynamic model of one spec: only for specs with an `amplifier`.
+struct ElectricalStage {
+    model::ElectricalModel model;
+    ElectricalNumbers numbers;
+    ActuatorDynamics dynamics;
+};
+
 }  // namespace ambc::solve
