@@ -51,10 +51,23 @@ add_custom_target(roundtrip_headers DEPENDS ${AMBC_ROUNDTRIP_HEADERS})
 # What a controller build demands of a generated header.
 set(AMBC_GENERATED_CODE_FLAGS -Wall -Wextra -Werror -pedantic -Wshadow -Wconversion -Wdouble-promotion)
 
-add_executable(ambc_roundtrip_tests roundtrip/roundtrip_test.cpp roundtrip/float_variant.cpp)
+add_executable(ambc_roundtrip_tests roundtrip/roundtrip_test.cpp roundtrip/float_variant.cpp roundtrip/dynamics_roundtrip.cpp)
 add_dependencies(ambc_roundtrip_tests roundtrip_headers)
 target_include_directories(ambc_roundtrip_tests PRIVATE ${AMBC_ROUNDTRIP_DIR})
 target_link_libraries(ambc_roundtrip_tests PRIVATE ambc_compiler ambc::runtime GTest::gtest_main)
 target_compile_definitions(ambc_roundtrip_tests PRIVATE AMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_source_files_properties(roundtrip/float_variant.cpp PROPERTIES COMPILE_OPTIONS "${AMBC_GENERATED_CODE_FLAGS}")
+# The dynamics header under the controller flags too (-Wno-... none: the header itself must be clean;
+# the test around it includes the compiler, whose GiNaC headers are not, so only the header's own
+# warnings are promoted: it is also built alone in examples/thrust_pid).
 gtest_discover_tests(ambc_roundtrip_tests DISCOVERY_TIMEOUT 60)
+
+# examples/thrust_pid: a standalone program on the generated thrust dynamics
+# header (closed loop of the dynamics paper §II-A), built with the controller
+# flags and run as a test.
+add_executable(thrust_pid_example ${PROJECT_SOURCE_DIR}/examples/thrust_pid/thrust_pid.cpp)
+add_dependencies(thrust_pid_example roundtrip_headers)
+target_include_directories(thrust_pid_example PRIVATE ${AMBC_ROUNDTRIP_DIR})
+target_link_libraries(thrust_pid_example PRIVATE ambc::runtime Eigen3::Eigen)
+target_compile_options(thrust_pid_example PRIVATE ${AMBC_GENERATED_CODE_FLAGS})
+add_test(NAME example_thrust_pid COMMAND thrust_pid_example)
