@@ -245,6 +245,13 @@ std::vector<GeneratedFile> emit_dynamics(const model::MagneticModel& model, cons
                                 e.ring_decouples ? "make L diagonal (eq 34)" : "give the null mode inductance");
     }
     context.set("inductance_note", note);
+    context.set("eddy_note",
+                d.eddy ? fmt::format("Eddy currents (eq 24-27): flux, linkage and force lag their static values by\n"
+                                     "// 1/(1 + c' sqrt(s)), c' = {:.6g} s^(1/2), sqrt(s) approximated by {} pole/zero pairs\n"
+                                     "// (relative error of the lag at most {:.3g} over {:g} to {:g} Hz): the \"eddy lag\" states.",
+                                     d.eddy->coefficient, d.eddy->order, d.eddy->max_relative_error, d.eddy->band_low_hz,
+                                     d.eddy->band_high_hz)
+                       : std::string("No eddy currents in the spec: flux follows current and position at once."));
     context.set("bias", braced(e.bias, ""));
     context.set("L", braced(e.L, ""));
     context.set("R", braced(e.R, ""));

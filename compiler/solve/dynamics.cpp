@@ -297,48 +297,94 @@ ActuatorDynamics build_dynamics(const model::MagneticModel& model, const Electri
     const Eigen::MatrixXd Lr = Ur.transpose() * e.L * Ur;
     const Eigen::MatrixXd H = di * R0 * Eigen::MatrixXd::Identity(m, m) + e.R;
 
-    const auto nx = m * na + r;
+    // Eddy currents (eq 24): the flux, and with it the linkage and the force,
+    // lag their static values by G_e = 1/(1 + c' ρ(s)), ρ ≈ sqrt(s). From
+    // V − R I = s G_e (L I + E q):  L dI/dt + E dq/dt = κ u_e + c' C_ρ x_ρ with
+    // u_e = V − R I, x_ρ the states of ρ driven by u_e, κ = 1 + c' D_ρ; and
+    // F = G_e (Ki I − Kx q). For one axis this is exactly eq 25-27.
+    Miso rho{Eigen::MatrixXd::Zero(0, 0), Eigen::MatrixXd::Zero(0, 1), Eigen::RowVectorXd::Zero(0),
+             Eigen::RowVectorXd::Zero(1)};
+    double cprime = 0.0;
+    if (d.eddy) {
+        cprime = d.eddy->coefficient;
+        const auto n = static_cast<Eigen::Index>(d.eddy->zeros.size());
+        // Cascade of (s + z_k)/(s + p_k) = 1 + (z_k − p_k)/(s + p_k), then the gain.
+        rho.A = Eigen::MatrixXd::Zero(n, n);
+        rho.B = Eigen::MatrixXd::Ones(n, 1);
+        rho.C = Eigen::RowVectorXd::Zero(n);
+        for (Eigen::Index k = 0; k < n; ++k) {
+            const double residue = d.eddy->zeros[static_cast<std::size_t>(k)] - d.eddy->poles[static_cast<std::size_t>(k)];
+            rho.A(k, k) = -d.eddy->poles[static_cast<std::size_t>(k)];
+            for (Eigen::Index later = k + 1; later < n; ++later) rho.A(later, k) = residue;
+            rho.C(k) = d.eddy->gain * residue;
+        }
+        rho.D(0) = d.eddy->gain;
+    }
+    const auto nr = rho.A.rows();
+    const double kappa = 1.0 + cprime * rho.D(0);
+
+    // State order: amplifiers, eddy lag of each circuit, eddy lag of each
+    // force, current states.
+    const auto off_rho = m * na, off_force = off_rho + m * nr, off_current = off_force + p * nr;
+    const auto nx = off_current + r;
     const auto nu = m + 2 * p;
     const Eigen::MatrixXd Ca = block_diagonal(amp.C, m);
     const Eigen::MatrixXd Aa = block_diagonal(amp.A, m);
     const Eigen::MatrixXd Bv = block_diagonal(amp.B.col(0), m);
     const Eigen::MatrixXd Bi = block_diagonal(amp.B.col(1), m);  // multiplies R0 I (sign included)
 
-    // Drive S = C x_a + dv V_ref − E dq/dt, as maps of (X, u).
-    Eigen::MatrixXd Sx = Eigen::MatrixXd::Zero(m, nx), Su = Eigen::MatrixXd::Zero(m, nu);
-    Sx.leftCols(m * na) = Ca;
-    Su.leftCols(m) = dv * Eigen::MatrixXd::Identity(m, m);
-    Su.rightCols(p) = -e.E;
+    // u_e + H I = C x_a + dv V_ref, as maps of (X, u).
+    Eigen::MatrixXd Px = Eigen::MatrixXd::Zero(m, nx), Pu = Eigen::MatrixXd::Zero(m, nu);
+    Px.leftCols(m * na) = Ca;
+    Pu.leftCols(m) = dv * Eigen::MatrixXd::Identity(m, m);
+    // Drive S = κ (C x_a + dv V_ref) + c' C_ρ x_ρ − E dq/dt, so L dI/dt = S − κ H I.
+    Eigen::MatrixXd Sx = kappa * Px, Su = kappa * Pu;
+    if (nr > 0) Sx.middleCols(off_rho, m * nr) += cprime * block_diagonal(rho.C, m);
+    Su.rightCols(p) -= e.E;
+    const Eigen::MatrixXd Hk = kappa * H;
     Eigen::MatrixXd Zsel = Eigen::MatrixXd::Zero(r, nx);
     Zsel.rightCols(r) = Eigen::MatrixXd::Identity(r, r);
 
     Eigen::MatrixXd Ix = Ur * Zsel, Iu = Eigen::MatrixXd::Zero(m, nu);
     if (k0 > 0) {
-        const Eigen::MatrixXd M = U0.transpose() * H * U0;
+        const Eigen::MatrixXd M = U0.transpose() * Hk * U0;
         Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
         if (!lu.isInvertible())
             throw std::runtime_error("the zero-inductance current modes have no resistance (R + R0 G_I(inf) singular)");
-        const Eigen::MatrixXd wx = lu.solve(U0.transpose() * (Sx - H * Ur * Zsel));
+        const Eigen::MatrixXd wx = lu.solve(U0.transpose() * (Sx - Hk * Ur * Zsel));
         const Eigen::MatrixXd wu = lu.solve(U0.transpose() * Su);
         Ix += U0 * wx;
         Iu += U0 * wu;
     }
     const Eigen::PartialPivLU<Eigen::MatrixXd> lr(Lr);
-    const Eigen::MatrixXd zx = lr.solve(Ur.transpose() * (Sx - H * Ix));
-    const Eigen::MatrixXd zu = lr.solve(Ur.transpose() * (Su - H * Iu));
+    const Eigen::MatrixXd zx = lr.solve(Ur.transpose() * (Sx - Hk * Ix));
+    const Eigen::MatrixXd zu = lr.solve(Ur.transpose() * (Su - Hk * Iu));
     // dx_a/dt = A_a x_a + B_v V_ref + B_i (R0 I); B_i carries G_I's minus sign.
     Eigen::MatrixXd ax = R0 * Bi * Ix;
     ax.leftCols(m * na) += Aa;
     Eigen::MatrixXd au = R0 * Bi * Iu;
     au.leftCols(m) += Bv;
+    // dx_ρ/dt = A_ρ x_ρ + B_ρ u_e
+    const Eigen::MatrixXd Brho = block_diagonal(rho.B, m);
+    Eigen::MatrixXd rx = Brho * (Px - H * Ix), ru = Brho * (Pu - H * Iu);
+    if (nr > 0) rx.middleCols(off_rho, m * nr) += block_diagonal(rho.A, m);
+    // Static force Ki I − Kx q, then its lag G_e = 1/(1 + c' ρ):
+    // x' = (A_ρ − c' B_ρ C_ρ/κ) x + B_ρ/κ F_s,  F = −c' C_ρ/κ x + F_s/κ.
+    Eigen::MatrixXd Fsx = e.Ki * Ix, Fsu = e.Ki * Iu;
+    Fsu.middleCols(m, p) -= e.Kx;
+    const Eigen::MatrixXd Ag = block_diagonal(rho.A - cprime / kappa * rho.B * rho.C, p);
+    const Eigen::MatrixXd Bg = block_diagonal(rho.B / kappa, p);
+    const Eigen::MatrixXd Cg = block_diagonal(-cprime / kappa * rho.C, p);
+    Eigen::MatrixXd fx = Bg * Fsx, fu = Bg * Fsu;
+    if (nr > 0) fx.middleCols(off_force, p * nr) += Ag;
+    Eigen::MatrixXd Fx = Fsx / kappa, Fu = Fsu / kappa;
+    if (nr > 0) Fx.middleCols(off_force, p * nr) += Cg;
 
     StateSpace& s = d.actuator;
     s.A.resize(nx, nx);
-    s.A << ax, zx;
+    s.A << ax, rx, fx, zx;
     s.B.resize(nx, nu);
-    s.B << au, zu;
-    Eigen::MatrixXd Fx = e.Ki * Ix, Fu = e.Ki * Iu;
-    Fu.middleCols(m, p) -= e.Kx;
+    s.B << au, ru, fu, zu;
     s.C.resize(p + m, nx);
     s.C << Fx, Ix;
     s.D.resize(p + m, nu);
@@ -349,6 +395,11 @@ ActuatorDynamics build_dynamics(const model::MagneticModel& model, const Electri
     for (Eigen::Index c = 0; c < m; ++c)
         for (Eigen::Index i = 0; i < na; ++i)
             s.states.push_back("amplifier " + std::to_string(c + 1) + " state " + std::to_string(i + 1));
+    for (Eigen::Index c = 0; c < m; ++c)
+        for (Eigen::Index i = 0; i < nr; ++i)
+            s.states.push_back("eddy lag circuit " + std::to_string(c + 1) + " state " + std::to_string(i + 1));
+    for (const auto& dof : dofs)
+        for (Eigen::Index i = 0; i < nr; ++i) s.states.push_back("eddy lag F_" + dof.name + " state " + std::to_string(i + 1));
     for (Eigen::Index i = 0; i < r; ++i)
         s.states.push_back(k0 == 0 ? "I" + std::to_string(i + 1) : "current mode " + std::to_string(i + 1));
     for (Eigen::Index c = 0; c < m; ++c) s.inputs.push_back("Vref" + std::to_string(c + 1));

@@ -44,7 +44,8 @@ TEST(DynamicsHeader, ThrustMatricesRoundTripExactlyInDoubleAndToFloatPrecision) 
     EXPECT_EQ(dyn::plant::discrete::sample_time<double>, d.plant_discrete->sample_time);
     expect_equal(dyn::plant::A<float>, d.plant->A, 1e-6, "plant A (float)");
     expect_equal(dyn::plant::discrete::A<float>, d.plant_discrete->A, 1e-6, "plant discrete A (float)");
-    static_assert(dyn::plant::state_count == 6 && dyn::plant::input_count == 3 && dyn::plant::output_count == 4);
+    // 2 amplifier, 2 + 1 eddy lag (order 1), 2 current and 2 rotor states.
+    static_assert(dyn::plant::state_count == 9 && dyn::plant::input_count == 3 && dyn::plant::output_count == 4);
 }
 
 }  // namespace

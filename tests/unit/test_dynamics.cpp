@@ -212,7 +212,7 @@ TEST(ThrustBearing, AmplifierDcTransconductanceAndPhaseAt400Hz) {
     const double ki = c.stage.numbers.Ki(0, 0) - c.stage.numbers.Ki(0, 1);
     for (double f : {1.0, 50.0, 400.0, 3000.0}) {
         const cd s(0, 2 * pi * f);
-        const cd expected = ki * ambc::solve::amplifier_transconductance(d, L0, R, s);
+        const cd expected = ki * ambc::solve::amplifier_transconductance(d, L0, R, s, cprime, &*d.eddy);
         EXPECT_LT(std::abs(differential_force(d.actuator, s) - expected), 1e-9 * std::abs(expected)) << f << " Hz";
     }
 }
@@ -228,10 +228,39 @@ TEST(ThrustBearing, StiffnessIsBandLimitedByGx) {
         const cd s(0, 2 * pi * f);
         const Eigen::MatrixXcd h = ambc::solve::frequency_response(d.actuator, s);
         const cd force_per_z = h(0, 2) + s * h(0, 3);
-        const cd expected = -e.Kx(0, 0) * ambc::solve::stiffness_lag(d, L0, R, s);
+        const cd expected = -e.Kx(0, 0) * ambc::solve::stiffness_lag(d, L0, R, s, d.eddy->coefficient, &*d.eddy);
         EXPECT_LT(std::abs(force_per_z - expected), 1e-9 * std::abs(e.Kx(0, 0))) << f << " Hz";
     }
     EXPECT_NEAR(std::abs(ambc::solve::stiffness_lag(d, L0, R, 0.0)), 1.0, 1e-12);  // G_x(0) = 1
+}
+
+// A lamination with a visible lag (c' = 0.002 s^(1/2), 4 pole/zero pairs):
+// the state space's force per command and per position are eq 26-27 with the
+// rational sqrt(s), and within the stated bound of the fractional eq 26-27.
+TEST(ThrustBearing, EddyLagInTheStateSpaceIsEq26And27) {
+    const auto c = compile_text(replace_all(replace_all(thrust_outer_text, "coefficient: mu0*A_outer*0.015/(2*g0)", "coefficient: 0.002"),
+                                            "tolerance: 0.01", "order: 4"));
+    const auto& d = c.stage.dynamics;
+    const auto& e = c.stage.numbers;
+    ASSERT_TRUE(d.eddy.has_value());
+    EXPECT_EQ(d.eddy->order, 4);
+    EXPECT_EQ(d.actuator.A.rows(), 2 + 2 * 4 + 4 + 2);
+    const double L0 = e.L(0, 0), R = e.R(0, 0), ki = e.Ki(0, 0) - e.Ki(0, 1);
+    std::cout << "c' = 0.002, order 4: max relative error of the lag " << d.eddy->max_relative_error << "\n";
+    for (double f : {1.0, 30.0, 400.0, 3000.0, 10000.0}) {
+        const cd s(0, 2 * pi * f);
+        const Eigen::MatrixXcd h = ambc::solve::frequency_response(d.actuator, s);
+        const cd per_command = h(0, 0) - h(0, 1);
+        const cd per_position = h(0, 2) + s * h(0, 3);
+        const cd ga = ambc::solve::amplifier_transconductance(d, L0, R, s, 0.002, &*d.eddy);
+        const cd gx = ambc::solve::stiffness_lag(d, L0, R, s, 0.002, &*d.eddy);
+        EXPECT_LT(std::abs(per_command - ki * ga), 1e-9 * std::abs(ki * ga)) << f << " Hz";
+        EXPECT_LT(std::abs(per_position + e.Kx(0, 0) * gx), 1e-9 * std::abs(e.Kx(0, 0) * gx)) << f << " Hz";
+        const cd ga_exact = ambc::solve::amplifier_transconductance(d, L0, R, s, 0.002);
+        EXPECT_LT(std::abs(ga - ga_exact), 2 * d.eddy->max_relative_error * std::abs(ga_exact)) << f << " Hz";
+        // The lag is visible: at 400 Hz and up it is not the eddy-free G_a.
+        if (f >= 400) EXPECT_GT(std::abs(ga_exact - ambc::solve::amplifier_transconductance(d, L0, R, s)), 0.01 * std::abs(ga_exact));
+    }
 }
 
 TEST(ThrustBearing, EddyApproximationMeetsItsStatedBound) {
