@@ -323,7 +323,8 @@ void add_dynamics_json(json& report, const model::MagneticModel& model, const so
         for (std::size_t k = 0; k < d.voltage_limit_hz.size(); ++k)
             limits.push_back({{"dof", model.actuator.dofs[k].name},
                               {"amplitude", d.voltage_limit_amplitude[k]},
-                              {"frequency_hz", d.voltage_limit_hz[k]}});
+                              {"frequency_hz", d.voltage_limit_hz[k]},
+                              {"command_referred_frequency_hz", d.voltage_limit_command_referred_hz[k]}});
         report["voltage_limit"] = limits;
     }
     if (d.eddy) {

@@ -472,6 +472,18 @@ ActuatorDynamics build_dynamics(const model::MagneticModel& model, const Electri
             const double emf = e.E.col(k).cwiseAbs().maxCoeff();  // V per unit velocity
             d.voltage_limit_amplitude.push_back(amplitude);
             d.voltage_limit_hz.push_back(emf > 0 ? bus / (emf * amplitude) / two_pi : std::numeric_limits<double>::infinity());
+            // |emf ω a / G_V(jω)| grows with ω wherever G_V flattens out: bisect on a log scale.
+            auto referred = [&](double w) { return emf * w * amplitude / std::abs(d.voltage_gain(cd(0, w))); };
+            double lo = 1e-3, hi = 1e9;
+            if (emf <= 0 || referred(hi) < bus) {
+                d.voltage_limit_command_referred_hz.push_back(std::numeric_limits<double>::infinity());
+            } else {
+                for (int i = 0; i < 200; ++i) {
+                    const double mid = std::sqrt(lo * hi);
+                    (referred(mid) < bus ? lo : hi) = mid;
+                }
+                d.voltage_limit_command_referred_hz.push_back(std::sqrt(lo * hi) / two_pi);
+            }
         }
     }
     return d;

@@ -86,6 +86,11 @@ struct ActuatorDynamics {
     // large as the nominal gap exceeds the bus voltage in some circuit.
     std::vector<double> voltage_limit_hz;
     std::vector<double> voltage_limit_amplitude;  // the motion amplitude used [m or rad]
+    // The paper's reading (§II-A): the back-EMF referred to the command,
+    // |E s q / G_V(s)|, reaching the bus voltage. Reported for comparison only:
+    // a command is not a coil voltage, and the paper's 52 kHz also carries the
+    // factor-2 slip of its eq 19.
+    std::vector<double> voltage_limit_command_referred_hz;
 };
 
 ActuatorDynamics build_dynamics(const model::MagneticModel& model, const ElectricalNumbers& numbers);

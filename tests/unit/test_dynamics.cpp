@@ -280,6 +280,25 @@ TEST(ThrustBearing, EddyApproximationMeetsItsStatedBound) {
     }
 }
 
+// §II-A's voltage limit. The coil must supply the back-EMF E ω x itself: with
+// E = L0 I_b/g0 = 578.5 V s/m per magnet and x = g0 that is 160 V at 44 Hz.
+// The paper instead divides eq 19's term by G_V (a command, not a voltage)
+// and with its factor-2 slip gets 52 kHz; the same reading with the
+// back-EMF derived from eq 1-4 gives about 13.6 kHz.
+TEST(ThrustBearing, BackEmfReachesTheBusVoltage) {
+    const auto c = compile_text(thrust_outer_text);
+    const auto& d = c.stage.dynamics;
+    ASSERT_EQ(d.voltage_limit_hz.size(), 1u);
+    EXPECT_DOUBLE_EQ(d.voltage_limit_amplitude[0], 1e-3);
+    const double emf = c.stage.numbers.L(0, 0) * 7 / 1e-3;
+    EXPECT_NEAR(d.voltage_limit_hz[0], 160 / (emf * 1e-3) / (2 * pi), 1e-9);
+    EXPECT_NEAR(d.voltage_limit_hz[0], 44.0, 0.1);
+    // Command-referred: |G_V| -> 1.5*206 = 309 at high frequency.
+    EXPECT_NEAR(d.voltage_limit_command_referred_hz[0], 160 * 309 / (emf * 1e-3) / (2 * pi), 0.01 * 13600);
+    std::cout << "voltage limit: coil back-EMF " << d.voltage_limit_hz[0] << " Hz, command-referred (paper's reading) "
+              << d.voltage_limit_command_referred_hz[0] << " Hz\n";
+}
+
 // §II-A: 34 kg, 15000 V/m sensor, G_c(s); V_ref = ±G_c·(−15000 z).
 std::vector<cd> closed_loop_poles(const ambc::solve::StateSpace& plant) {
     const ambc::solve::Rational gc{{1, 0.8, 0.00096}, {0, 1, 0.00064, 8e-8}};
@@ -309,12 +328,31 @@ void expect_poles_near(const std::vector<cd>& computed, const std::vector<cd>& p
     }
 }
 
+// Which factor each pole belongs to. The two magnets' common mode I1 + I2
+// makes no force and sees no back-EMF (Ki and E are antisymmetric), so its
+// factor is the amplifier's own denominator L0 s^2 + (R0 g_p + R) s + R0 g_i
+// (G_I = (g_p s + g_i)/(R0 s)): poles -2492.6 and -2.806, the same with and
+// without back-EMF. The paper's -2493 is that common-mode pole; the
+// differential loop (compensator 3, amplifier 2, rotor 2) has the other seven:
+// -5533, -3808, -1060, -44.3±719.7j, -2.05 and a -2.81 that the paper omits
+// (the amplifier's slow pole, nearly cancelled by G_V's zero at -578/206).
+// In the static case the paper lists the six differential poles other than
+// that -2.81 and omits the common mode.
+std::vector<cd> common_mode_poles(const Compiled& c) {
+    const double L0 = c.stage.numbers.L(0, 0), R = c.stage.numbers.R(0, 0);
+    const double b = 206 + R, disc = std::sqrt(b * b - 4 * L0 * 578);
+    return {(-b - disc) / (2 * L0), (-b + disc) / (2 * L0)};
+}
+
 TEST(ThrustBearing, ClosedLoopWithGxIsStableAndMatchesThePaper) {
     const auto c = compile_text(thrust_outer_text);
     ASSERT_TRUE(c.stage.dynamics.plant.has_value());
     const auto poles = closed_loop_poles(*c.stage.dynamics.plant);
     for (const auto& p : poles) EXPECT_LT(p.real(), 0.0) << p;
     expect_poles_near(poles, {-5500, -3800, -2493, -1062, {-44.1, 719}, {-44.1, -719}, -2.05}, "K_x G_x(s)");
+    expect_poles_near(poles, common_mode_poles(c), "common mode");
+    EXPECT_NEAR(common_mode_poles(c)[0].real(), -2493, 0.01 * 2493);
+    expect_poles_near(poles, {-2.81}, "differential, near-cancelled");
 }
 
 // The static model F = K_i G_a V_c − K_x x: no back-EMF, so the stiffness
@@ -329,6 +367,7 @@ TEST(ThrustBearing, ClosedLoopWithStaticKxIsUnstableAndMatchesThePaper) {
     for (const auto& p : poles) unstable = unstable || p.real() > 0;
     EXPECT_TRUE(unstable);
     expect_poles_near(poles, {-5543, -3846, -1126, {7.35, 696}, {7.35, -696}, -2.05}, "static K_x");
+    expect_poles_near(poles, common_mode_poles(c), "common mode");
 }
 
 std::string quad4_text(const std::string& extra_coils) {
