@@ -4,22 +4,36 @@
 // be called alone; this file only strings them together for the driver.
 #pragma once
 
+#include <nlohmann/json.hpp>
+
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "emit/header_emitter.hpp"
+#include "model/electrical_model.hpp"
 #include "model/magnetic_model.hpp"
+#include "solve/dynamics.hpp"
 #include "solve/nominal.hpp"
 
 namespace ambc {
 
+using solve::ElectricalStage;
+
 struct Compilation {
     model::MagneticModel model;
     solve::NominalModel nominal;
+    std::optional<ElectricalStage> electrical;
 };
+
+// The electrical stage of a derived model (nullopt without an amplifier).
+std::optional<ElectricalStage> derive_electrical_stage(const model::MagneticModel& model);
 
 // Throws SpecError for anything wrong with the spec.
 Compilation compile_spec_file(const std::string& path);
+
+// The JSON report: the base model's keys, then each later stage's (docs/report.md).
+nlohmann::ordered_json report_json(const Compilation& compilation);
 
 // Every file `ambc compile` writes for one spec, in memory.
 std::vector<emit::GeneratedFile> generate_files(const Compilation& compilation);

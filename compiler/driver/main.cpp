@@ -54,7 +54,7 @@ int run(CLI::App& app, int argc, char** argv) {
     }
     if (report->parsed()) {
         const auto& c = compilations.front();
-        const auto report_json = ambc::emit::json_report(c.model, c.nominal);
+        const auto report_json = ambc::report_json(c);
         if (!html_dir.empty()) {
             ambc::emit::write_files_atomically(html_dir, {{"index.html", ambc::emit::html_report(report_json)}});
             fmt::print(stderr, "wrote {}/index.html\n", html_dir);
