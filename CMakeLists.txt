@@ -32,12 +32,16 @@ target_compile_features(ambc_runtime INTERFACE cxx_std_17)
 # ambc never looks for files next to itself.
 file(GLOB AMBC_TEMPLATES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/templates/*.mustache)
 set(AMBC_TEMPLATE_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/embedded_templates.cpp)
+# A CMake list does not survive a custom command's argument quoting as a list
+# (it arrives space-separated once there are two templates): pass it joined by '|', VERBATIM.
+string(REPLACE ";" "|" AMBC_TEMPLATES_ARG "${AMBC_TEMPLATES}")
 add_custom_command(
   OUTPUT ${AMBC_TEMPLATE_SOURCE}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${AMBC_TEMPLATE_SOURCE} -DTEMPLATES="${AMBC_TEMPLATES}"
+  COMMAND ${CMAKE_COMMAND} -DOUT=${AMBC_TEMPLATE_SOURCE} -DTEMPLATES=${AMBC_TEMPLATES_ARG}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_templates.cmake
   DEPENDS ${AMBC_TEMPLATES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_templates.cmake
-  COMMENT "Embedding emitter templates")
+  COMMENT "Embedding emitter templates"
+  VERBATIM)
 
 configure_file(compiler/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated_include/ambc_version.hpp @ONLY)
 

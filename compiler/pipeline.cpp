@@ -1,5 +1,6 @@
 #include "pipeline.hpp"
 
+#include "emit/bias_emitter.hpp"
 #include "emit/json_report.hpp"
 #include "spec/spec_reader.hpp"
 
@@ -9,6 +10,21 @@ Compilation compile_spec_file(const std::string& path) {
     Compilation c;
     c.model = model::derive(spec::read_spec_file(path));
     c.nominal = solve::evaluate_nominal(c.model);
+    if (const auto& lin = c.model.actuator.linearization) {
+        c.linearization = solve::solve_linearization(c.model, c.nominal);
+        // A failure set the user listed must be linearizable: an approximation
+        // in its place would be silent; under `faults: all` an infeasible case
+        // is a report entry instead.
+        std::vector<Diagnostic> problems;
+        for (const auto& cs : c.linearization->cases) {
+            if (cs.listed < 0 || cs.feasible) continue;
+            std::string text;
+            for (int pole : cs.failed_poles) text += (text.empty() ? "" : ", ") + std::to_string(pole + 1);
+            problems.push_back({lin->faults_where[static_cast<std::size_t>(cs.listed)],
+                                "cannot linearize with coils " + text + " failed: " + cs.reason});
+        }
+        if (!problems.empty()) throw SpecError(std::move(problems));
+    }
     return c;
 }
 
@@ -16,7 +32,11 @@ std::vector<emit::GeneratedFile> generate_files(const Compilation& compilation) 
     std::vector<emit::GeneratedFile> files;
     files.push_back(emit::emit_header(compilation.model, compilation.nominal));
     const auto& name = compilation.model.actuator.name;
-    files.push_back({name + "/" + name + ".json", emit::json_report(compilation.model, compilation.nominal).dump(2) + "\n"});
+    const auto* lin = compilation.linearization ? &*compilation.linearization : nullptr;
+    files.push_back(
+        {name + "/" + name + ".json", emit::json_report(compilation.model, compilation.nominal, lin).dump(2) + "\n"});
+    // The bias header exists only when the base case could be linearized.
+    if (lin && lin->cases.front().feasible) files.push_back(emit::emit_bias_header(compilation.model, *lin));
     return files;
 }
 

@@ -4,11 +4,13 @@
 // be called alone; this file only strings them together for the driver.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "emit/header_emitter.hpp"
 #include "model/magnetic_model.hpp"
+#include "solve/fault_cases.hpp"
 #include "solve/nominal.hpp"
 
 namespace ambc {
@@ -16,6 +18,8 @@ namespace ambc {
 struct Compilation {
     model::MagneticModel model;
     solve::NominalModel nominal;
+    // Solved when the spec has iron.saturation or asks for a linearization.
+    std::optional<solve::LinearizationResult> linearization;
 };
 
 // Throws SpecError for anything wrong with the spec.

@@ -15,3 +15,5 @@ poles:
   - {angle: 160*deg, area: A,   turns: 2*N}
   - {angle: 240*deg, area: A,   turns: N}
   - {angle: 310*deg, area: 2*A, turns: 2*N}
+iron:
+  saturation: 1.2   # B_sat [T]: the paper gives none for Example 1; this spec's choice, as in Example 2

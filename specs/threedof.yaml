@@ -22,3 +22,5 @@ poles:           # eq 54
   - gap: g0 + x
   - gap: g0 + y - d*gamma
   - gap: g0 + y + d*gamma
+iron:
+  saturation: 1.2   # B_sat [T]: the paper gives none for Example 3; this spec's choice, as in Example 2

@@ -38,13 +38,19 @@ add_test(NAME cli_behaviour
 # and check them against the compiler's own model and against the physics.
 set(AMBC_ROUNDTRIP_DIR ${CMAKE_CURRENT_BINARY_DIR}/roundtrip)
 set(AMBC_ROUNDTRIP_HEADERS "")
+# Specs whose iron.saturation makes ambc emit a bias bank (<name>_bias.hpp) too.
+set(AMBC_BIAS_SPECS asymmetric6 radial8 radial8_fail8 radial8_fail678 threedof)
 foreach(spec ${AMBC_SPECS})
   set(header ${AMBC_ROUNDTRIP_DIR}/${spec}/${spec}.hpp)
-  add_custom_command(OUTPUT ${header}
+  set(extra_outputs "")
+  if(spec IN_LIST AMBC_BIAS_SPECS)
+    set(extra_outputs ${AMBC_ROUNDTRIP_DIR}/${spec}/${spec}_bias.hpp)
+  endif()
+  add_custom_command(OUTPUT ${header} ${extra_outputs}
     COMMAND $<TARGET_FILE:ambc> compile ${PROJECT_SOURCE_DIR}/specs/${spec}.yaml -o ${AMBC_ROUNDTRIP_DIR} > /dev/null
     DEPENDS ambc ${PROJECT_SOURCE_DIR}/specs/${spec}.yaml
     COMMENT "ambc compile specs/${spec}.yaml (round trip)")
-  list(APPEND AMBC_ROUNDTRIP_HEADERS ${header})
+  list(APPEND AMBC_ROUNDTRIP_HEADERS ${header} ${extra_outputs})
 endforeach()
 add_custom_target(roundtrip_headers DEPENDS ${AMBC_ROUNDTRIP_HEADERS})
 
@@ -58,3 +64,11 @@ target_link_libraries(ambc_roundtrip_tests PRIVATE ambc_compiler ambc::runtime G
 target_compile_definitions(ambc_roundtrip_tests PRIVATE AMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_source_files_properties(roundtrip/float_variant.cpp PROPERTIES COMPILE_OPTIONS "${AMBC_GENERATED_CODE_FLAGS}")
 gtest_discover_tests(ambc_roundtrip_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(ambc_bias_roundtrip_tests roundtrip/bias_roundtrip_test.cpp roundtrip/bias_float_variant.cpp)
+set_source_files_properties(roundtrip/bias_float_variant.cpp PROPERTIES COMPILE_OPTIONS "${AMBC_GENERATED_CODE_FLAGS}")
+add_dependencies(ambc_bias_roundtrip_tests roundtrip_headers)
+target_include_directories(ambc_bias_roundtrip_tests PRIVATE ${AMBC_ROUNDTRIP_DIR})
+target_link_libraries(ambc_bias_roundtrip_tests PRIVATE ambc_compiler ambc::runtime GTest::gtest_main)
+target_compile_definitions(ambc_bias_roundtrip_tests PRIVATE AMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(ambc_bias_roundtrip_tests DISCOVERY_TIMEOUT 60)

@@ -51,7 +51,7 @@ int run(CLI::App& app, int argc, char** argv) {
     }
     if (report->parsed()) {
         const auto& c = compilations.front();
-        if (as_json) std::cout << ambc::emit::json_report(c.model, c.nominal).dump(2) << "\n";
+        if (as_json) std::cout << ambc::emit::json_report(c.model, c.nominal, c.linearization ? &*c.linearization : nullptr).dump(2) << "\n";
         else std::cout << ambc::emit::text_report(c.model, c.nominal);
         return 0;
     }

@@ -1,6 +1,7 @@
 #include "emit/json_report.hpp"
 
 #include "ambc_version.hpp"
+#include "emit/bias_report.hpp"
 #include "emit/canonical_printer.hpp"
 
 namespace ambc::emit {
@@ -21,7 +22,8 @@ json rows(const Eigen::MatrixXd& m) {
 
 }  // namespace
 
-json json_report(const model::MagneticModel& model, const solve::NominalModel& nominal) {
+json json_report(const model::MagneticModel& model, const solve::NominalModel& nominal,
+                 const solve::LinearizationResult* linearization) {
     const auto& a = model.actuator;
     json report;
     report["name"] = a.name;
@@ -87,6 +89,7 @@ json json_report(const model::MagneticModel& model, const solve::NominalModel& n
     }
     report["X"] = x;
     report["dX"] = dx;
+    if (linearization) report["linearization"] = linearization_report(model, *linearization);
     return report;
 }
 

@@ -5,11 +5,14 @@
 #include <nlohmann/json.hpp>
 
 #include "model/magnetic_model.hpp"
+#include "solve/fault_cases.hpp"
 #include "solve/nominal.hpp"
 
 namespace ambc::emit {
 
 // Keys keep their insertion order so the printed report is deterministic.
-nlohmann::ordered_json json_report(const model::MagneticModel& model, const solve::NominalModel& nominal);
+// With a solved linearization, adds its "linearization" key (emit/bias_report.hpp).
+nlohmann::ordered_json json_report(const model::MagneticModel& model, const solve::NominalModel& nominal,
+                                   const solve::LinearizationResult* linearization = nullptr);
 
 }  // namespace ambc::emit

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "ir/diagnostics.hpp"
+#include "ir/linearization.hpp"
 
 namespace ambc::ir {
 
@@ -110,6 +111,8 @@ struct Actuator {
     std::vector<Circuit> circuits;
     Coils coils;
     Iron iron;
+    // Present when the spec has iron.saturation or a `linearization`/`faults` key.
+    std::optional<Linearization> linearization;
 };
 
 }  // namespace ambc::ir

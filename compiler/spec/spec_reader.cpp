@@ -24,7 +24,9 @@ using GiNaC::ex;
 constexpr long max_ring_count = 1000;
 
 const std::vector<std::string> top_level_keys = {"name",    "title",    "parameters", "dofs", "pole_defaults",
-                                                 "poles",   "circuits", "coils",      "iron"};
+                                                 "poles",   "circuits", "coils",      "iron",
+                                                 "linearization", "faults"};
+const std::vector<std::string> linearization_keys = {"bias", "starts", "seed"};
 const std::vector<std::string> pole_keys = {"label", "angle", "gap", "area", "turns", "ring"};
 const std::vector<std::string> pole_default_keys = {"angle", "gap", "area", "turns"};
 const std::vector<std::string> ring_keys = {"count", "first_angle", "gap", "area", "turns"};
@@ -456,7 +458,90 @@ private:
         if (iron) read_iron(*iron);  // before circuits: they inherit its back_iron and journal
         read_circuits(top.find("circuits"), top.find("poles"));
         read_coils(top.find("coils"));
+        read_linearization(top.find("linearization"), top.find("faults"), root_where);
         if (dofs) check_dofs_used();
+    }
+
+    // ---- bias linearization (bias paper §3-5) ---------------------------
+
+    std::optional<long> read_count(const Field& field, long lowest, long highest) {
+        if (!field.value.IsScalar()) {
+            error(location(field), "expected an integer for '" + field.key + "', got " + kind_of(field.value));
+            return std::nullopt;
+        }
+        const std::string& text = field.value.Scalar();
+        const bool digits = !text.empty() && text.size() <= 18 &&
+                            std::all_of(text.begin(), text.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; });
+        if (!digits) {
+            error(location(field), "expected an integer for '" + field.key + "', got '" + text + "'");
+            return std::nullopt;
+        }
+        const long value = std::stol(text);
+        if (value < lowest || value > highest) {
+            error(location(field), "'" + field.key + "' must be between " + std::to_string(lowest) + " and " +
+                                       std::to_string(highest) + ", got " + text);
+            return std::nullopt;
+        }
+        return value;
+    }
+
+    // The linearization is solved whenever the spec gives B_sat (the bias and
+    // the load capacity are chosen against it), or asks for it explicitly.
+    void read_linearization(const Field* field, const Field* faults, const SourceLocation& root_where) {
+        if (!field && !faults && !actuator_.iron.saturation) return;
+        ir::Linearization lin;
+        lin.where = field ? location(*field) : faults ? location(*faults) : root_where;
+        if (field) {
+            if (const auto map = read_map(*field)) {
+                const Fields fields = read_fields(*map, "linearization", linearization_keys);
+                if (const Field* f = fields.find("bias")) {
+                    if (f->value.IsScalar() && f->value.Scalar() == "auto") {
+                        lin.bias.reset();
+                    } else if (const auto bias = read_constant(*f)) {
+                        lin.bias = *bias;
+                        check_positive(*bias, location(*f), "linearization", "bias", "sqrt(N)");
+                    }
+                }
+                if (const Field* f = fields.find("starts"))
+                    if (const auto v = read_count(*f, 1, 100000)) lin.starts = static_cast<int>(*v);
+                if (const Field* f = fields.find("seed"))
+                    if (const auto v = read_count(*f, 0, 999999999999999999L)) lin.seed = static_cast<std::uint64_t>(*v);
+            }
+        }
+        if (faults) {
+            if (faults->value.IsScalar() && faults->value.Scalar() == "all") {
+                lin.all_faults = true;
+                if (actuator_.coils.sets.size() > 20)
+                    error(location(*faults), "'faults: all' for " + std::to_string(actuator_.coils.sets.size()) +
+                                                 " coils would be over a million cases; list the failure sets instead");
+            } else if (faults->value.IsScalar() && !faults->value.IsNull()) {
+                error(location(*faults), "expected 'all' or a list of failure sets for 'faults', got '" +
+                                             faults->value.Scalar() + "'");
+            } else if (const auto list = read_list(*faults)) {
+                for (const auto& entry : *list) {
+                    if (!entry.IsSequence() || entry.size() == 0) {
+                        error(location(entry), "expected a non-empty list of pole numbers for each failure set");
+                        continue;
+                    }
+                    std::vector<int> poles;
+                    for (const auto& element : entry) {
+                        const auto number = read_pole_number(element, "faults", "a failure set", false);
+                        if (!number) continue;
+                        if (std::find(poles.begin(), poles.end(), *number - 1) != poles.end()) {
+                            error(location(element), "pole " + std::to_string(*number) + " is twice in one failure set");
+                            continue;
+                        }
+                        poles.push_back(*number - 1);
+                    }
+                    std::sort(poles.begin(), poles.end());
+                    lin.faults.push_back(poles);
+                    lin.faults_where.push_back(location(entry));
+                }
+            }
+        }
+        if (!actuator_.iron.saturation)
+            error(lin.where, "the bias linearization needs iron.saturation: its bias and load capacity are chosen against B_sat");
+        actuator_.linearization = std::move(lin);
     }
 
     void read_name(const Field& field) {

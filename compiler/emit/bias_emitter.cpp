@@ -1,0 +1,124 @@
+#include "emit/bias_emitter.hpp"
+
+#include <fmt/format.h>
+
+#include "ambc_version.hpp"
+#include "emit/cxx_codegen.hpp"
+#include "emit/template_renderer.hpp"
+
+namespace ambc::emit {
+
+namespace {
+
+using kainjow::mustache::data;
+
+std::string literal(double value) { return "T(" + cxx_literal(value) + ")"; }
+
+std::string braced(const std::vector<double>& values) {
+    std::string s = "{{";
+    for (std::size_t i = 0; i < values.size(); ++i) s += (i ? ", " : "") + literal(values[i]);
+    return s + "}}";
+}
+
+// Largest coil count for which the mask -> case table (2^coils entries) is emitted;
+// above it, a binary search over the sorted masks.
+constexpr std::size_t max_table_coils = 10;
+
+}  // namespace
+
+GeneratedFile emit_bias_header(const model::MagneticModel& model, const solve::LinearizationResult& result) {
+    const auto& a = model.actuator;
+    const std::size_t sets = a.coils.sets.size(), p = model.dof_count;
+    data context;
+    context.set("name", a.name);
+    context.set("version", std::string(ambc::version));
+    context.set("spec", a.spec_basename);
+    context.set("set_count", std::to_string(sets));
+    context.set("mask_type", sets <= 8 ? "std::uint8_t" : sets <= 16 ? "std::uint16_t" : sets <= 32 ? "std::uint32_t" : "std::uint64_t");
+
+    data coil_lines{data::type::list};
+    for (std::size_t s = 0; s < sets; ++s) {
+        std::string line = fmt::format("coil {} (bit {}): pole", s + 1, s);
+        for (const auto& m : a.coils.sets[s].members)
+            line += fmt::format(" {}{}", m.sign < 0 ? "-" : "+", a.poles[static_cast<std::size_t>(m.pole)].number);
+        data d;
+        d.set("line", line);
+        coil_lines.push_back(d);
+    }
+    context.set("coil_lines", coil_lines);
+
+    // Feasible cases only, base first; each as its coil currents' bias part
+    // c0·W_0 and gains W_k/c0 (eq 28 with the set currents the amplifiers drive).
+    data cases{data::type::list};
+    std::vector<std::pair<std::uint64_t, std::size_t>> masks;
+    std::size_t count = 0;
+    std::string bank = "{{\n";
+    for (const auto& c : result.cases) {
+        if (!c.feasible) continue;
+        const Eigen::MatrixXd I = c.K * c.W;  // pole currents per column of W
+        std::vector<double> bias(sets), gain;
+        std::uint64_t mask = 0;
+        for (int s : c.failed_sets) mask |= std::uint64_t{1} << s;
+        for (std::size_t s = 0; s < sets; ++s) {
+            const auto& first = a.coils.sets[s].members.front();
+            const bool failed = (mask >> s) & 1u;
+            const double sign = first.sign;
+            bias[s] = failed ? 0.0 : sign * I(first.pole, 0) * c.bias;
+        }
+        std::string gain_rows = "{{";
+        for (std::size_t s = 0; s < sets; ++s) {
+            const auto& first = a.coils.sets[s].members.front();
+            const bool failed = (mask >> s) & 1u;
+            std::vector<double> row(p);
+            for (std::size_t k = 0; k < p; ++k)
+                row[k] = failed ? 0.0 : first.sign * I(first.pole, static_cast<Eigen::Index>(k + 1)) / c.bias;
+            gain_rows += (s ? ",\n          " : "") + braced(row);
+        }
+        gain_rows += "}}";
+        std::string failed_text;
+        for (int pole : c.failed_poles) failed_text += (failed_text.empty() ? "" : " ") + std::to_string(a.poles[static_cast<std::size_t>(pole)].number);
+        data d;
+        d.set("index", std::to_string(count));
+        d.set("failed", failed_text.empty() ? std::string("none") : failed_text);
+        d.set("mask", std::to_string(mask));
+        d.set("c0", literal(c.bias));
+        d.set("capacity", literal(*c.load_capacity));
+        cases.push_back(d);
+        bank += std::string(count ? ",\n" : "") + "    Case<T>{fault_mask{" + std::to_string(mask) + "u}, " + literal(c.bias) +
+                ", " + literal(*c.load_capacity) + ",\n      " + braced(bias) + ",\n      " + gain_rows + "}";
+        masks.push_back({mask, count});
+        ++count;
+    }
+    context.set("cases", cases);
+    context.set("bank", bank + "\n}}");
+    context.set("case_count", std::to_string(count));
+
+    std::sort(masks.begin(), masks.end());
+    const bool table = sets <= max_table_coils;
+    context.set("use_table", table);
+    context.set("use_search", !table);
+    if (table) {
+        std::vector<int> lookup(std::size_t{1} << sets, -1);
+        for (const auto& [mask, index] : masks) lookup[mask] = static_cast<int>(index);
+        std::string s = "{{";
+        for (std::size_t i = 0; i < lookup.size(); ++i)
+            s += (i ? (i % 16 == 0 ? ",\n    " : ", ") : "") + std::to_string(lookup[i]);
+        context.set("case_table", s + "}}");
+        context.set("table_size", std::to_string(lookup.size()));
+        context.set("sorted_masks", std::string());
+        context.set("sorted_cases", std::string());
+    } else {
+        context.set("case_table", std::string());
+        context.set("table_size", std::string());
+        std::string keys = "{{", values = "{{";
+        for (std::size_t i = 0; i < masks.size(); ++i) {
+            keys += (i ? ", " : "") + std::to_string(masks[i].first) + "u";
+            values += (i ? ", " : "") + std::to_string(masks[i].second);
+        }
+        context.set("sorted_masks", keys + "}}");
+        context.set("sorted_cases", values + "}}");
+    }
+    return {a.name + "/" + a.name + "_bias.hpp", render_template("bias.hpp.mustache", context)};
+}
+
+}  // namespace ambc::emit

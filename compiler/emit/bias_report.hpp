@@ -1,0 +1,15 @@
+// The "linearization" key of `ambc report --json` (bias paper §3-5): one entry
+// per failure case with W, K, the bias, the load capacity and what limits it.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "model/magnetic_model.hpp"
+#include "solve/fault_cases.hpp"
+
+namespace ambc::emit {
+
+nlohmann::ordered_json linearization_report(const model::MagneticModel& model,
+                                            const solve::LinearizationResult& result);
+
+}  // namespace ambc::emit

@@ -1,0 +1,258 @@
+#include "solve/load_capacity.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "solve/bias_linearization.hpp"
+#include "solve/nominal.hpp"
+
+namespace ambc::solve {
+
+namespace {
+
+using Eigen::Index;
+
+// Flux densities of one circuit's segments (back iron or journal) from its
+// poles' gap flux densities: B_seg = V_b† V_p B_poles (eq 36-37).
+Eigen::MatrixXd segment_map(const ir::Actuator& actuator, const ir::Circuit& circuit, const ir::IronPath& path) {
+    const auto nc = static_cast<Index>(circuit.poles.size());
+    const auto segments = static_cast<Index>(circuit.segment_count());
+    Eigen::MatrixXd Vb = Eigen::MatrixXd::Zero(nc, segments);
+    Eigen::MatrixXd Vp = Eigen::MatrixXd::Zero(nc, nc);
+    for (Index t = 0; t < nc; ++t) {
+        Vp(t, t) = to_double(actuator.poles[static_cast<std::size_t>(circuit.poles[static_cast<std::size_t>(t)])].area);
+        // Segment k runs from pole k to pole k+1: at pole t, segment t-1 brings
+        // flux in and segment t takes it on; the difference leaves through the pole.
+        if (segments == 1) {
+            Vb(t, 0) = t == 0 ? -1.0 : 1.0;
+        } else {
+            Vb(t, (t + segments - 1) % segments) += 1.0;
+            Vb(t, t) -= 1.0;
+        }
+    }
+    for (Index k = 0; k < segments; ++k) Vb.col(k) *= to_double(path.areas[static_cast<std::size_t>(k)]);
+    const Eigen::MatrixXd pinv = Vb.completeOrthogonalDecomposition().pseudoInverse();
+    return pinv * Vp;
+}
+
+std::string segment_label(const std::string& what, const ir::Actuator& actuator, const ir::Circuit& circuit,
+                          std::size_t k) {
+    const std::size_t nc = circuit.poles.size();
+    const int a = actuator.poles[static_cast<std::size_t>(circuit.poles[k])].number;
+    const int b = actuator.poles[static_cast<std::size_t>(circuit.poles[(k + 1) % nc])].number;
+    return what + " " + std::to_string(a) + "-" + std::to_string(b);
+}
+
+struct Terms {
+    Eigen::VectorXd bias;     // |Y_i0|
+    Eigen::VectorXd control;  // |Y_if|
+};
+
+Terms terms(const Eigen::MatrixXd& Y, const std::vector<int>& force_columns) {
+    Terms t{Y.col(0).cwiseAbs(), Eigen::VectorXd::Zero(Y.rows())};
+    for (Index i = 0; i < Y.rows(); ++i) {
+        double s = 0;
+        for (int c : force_columns) s += Y(i, c + 1) * Y(i, c + 1);
+        t.control(i) = std::sqrt(s);
+    }
+    return t;
+}
+
+double peak_at(const Terms& t, double zeta, Index* argmax = nullptr) {
+    double worst = -1;
+    for (Index i = 0; i < t.bias.size(); ++i) {
+        const double v = t.bias(i) * zeta + t.control(i) / zeta;
+        if (v > worst) {
+            worst = v;
+            if (argmax) *argmax = i;
+        }
+    }
+    return worst;
+}
+
+}  // namespace
+
+StatorFluxMap stator_flux_map(const ir::Actuator& actuator, bool with_back_iron, bool with_journal) {
+    const auto n = static_cast<Index>(actuator.poles.size());
+    StatorFluxMap map;
+    std::vector<Eigen::RowVectorXd> rows;
+    for (Index j = 0; j < n; ++j) {
+        Eigen::RowVectorXd r = Eigen::RowVectorXd::Zero(n);
+        r(j) = 1.0;  // eq 33
+        rows.push_back(r);
+        map.labels.push_back("leg " + std::to_string(actuator.poles[static_cast<std::size_t>(j)].number));
+    }
+    auto add_path = [&](const ir::Circuit& circuit, const ir::IronPath& path, const std::string& what) {
+        const Eigen::MatrixXd local = segment_map(actuator, circuit, path);
+        for (Index k = 0; k < local.rows(); ++k) {
+            Eigen::RowVectorXd r = Eigen::RowVectorXd::Zero(n);
+            for (std::size_t t = 0; t < circuit.poles.size(); ++t) r(circuit.poles[t]) = local(k, static_cast<Index>(t));
+            rows.push_back(r);
+            map.labels.push_back(segment_label(what, actuator, circuit, static_cast<std::size_t>(k)));
+        }
+    };
+    for (const auto& circuit : actuator.circuits) {
+        if (with_back_iron && circuit.back_iron) add_path(circuit, *circuit.back_iron, "back iron");
+        if (with_journal && circuit.journal) add_path(circuit, *circuit.journal, "journal");
+    }
+    map.S.resize(static_cast<Index>(rows.size()), n);
+    for (std::size_t i = 0; i < rows.size(); ++i) map.S.row(static_cast<Index>(i)) = rows[i];
+    return map;
+}
+
+Capacity worst_direction_capacity(const Eigen::MatrixXd& Vs, const Eigen::MatrixXd& W,
+                                  const std::vector<int>& force_columns, std::optional<double> saturation) {
+    const Eigen::MatrixXd Y = Vs * W;
+    const Terms t = terms(Y, force_columns);
+    const Index count = t.bias.size();
+    // eq 46: candidates are every term's own minimiser and every crossing of two terms.
+    std::vector<double> candidates;
+    for (Index i = 0; i < count; ++i)
+        if (t.bias(i) > 0 && t.control(i) > 0) candidates.push_back(std::sqrt(t.control(i) / t.bias(i)));
+    for (Index i = 0; i < count; ++i)
+        for (Index k = i + 1; k < count; ++k) {
+            const double ratio = (t.control(i) - t.control(k)) / (t.bias(k) - t.bias(i));
+            if (std::isfinite(ratio) && ratio > 0) candidates.push_back(std::sqrt(ratio));
+        }
+    Capacity c;
+    c.peak_per_unit_force = std::numeric_limits<double>::infinity();
+    for (double zeta : candidates) {
+        const double peak = peak_at(t, zeta);
+        if (peak < c.peak_per_unit_force) {
+            c.peak_per_unit_force = peak;
+            c.zeta = zeta;
+        }
+    }
+    Index limiting = 0;
+    if (std::isfinite(c.peak_per_unit_force)) peak_at(t, c.zeta, &limiting);
+    c.limiting = static_cast<std::size_t>(limiting);
+    c.direction = Eigen::VectorXd::Zero(static_cast<Index>(force_columns.size()));
+    if (t.control(limiting) > 0) {
+        const double sign = Y(limiting, 0) < 0 ? -1.0 : 1.0;
+        for (std::size_t k = 0; k < force_columns.size(); ++k)
+            c.direction(static_cast<Index>(k)) = sign * Y(limiting, force_columns[k] + 1) / t.control(limiting);
+    }
+    if (saturation && std::isfinite(c.peak_per_unit_force) && c.peak_per_unit_force > 0)
+        c.load_capacity = std::pow(*saturation / c.peak_per_unit_force, 2);  // eq 44
+    return c;
+}
+
+Eigen::MatrixXd balanced(const Eigen::MatrixXd& W, double zeta) {
+    Eigen::MatrixXd out = W;
+    out.col(0) *= zeta;
+    out.rightCols(W.cols() - 1) /= zeta;
+    return out;
+}
+
+double capacity_along(const Eigen::MatrixXd& Vs, const Eigen::MatrixXd& W, double c0, const Eigen::VectorXd& u,
+                      double saturation, std::size_t* limiting) {
+    const Eigen::MatrixXd Y = Vs * W;
+    double best = std::numeric_limits<double>::infinity();
+    for (Index i = 0; i < Y.rows(); ++i) {
+        const double bias = c0 * Y(i, 0);
+        const double g = Y.row(i).tail(Y.cols() - 1).dot(u) / c0;  // flux per newton along u
+        double bound;
+        if (std::abs(bias) >= saturation)
+            bound = 0;
+        else if (g == 0)
+            continue;
+        else
+            bound = (saturation - (g > 0 ? bias : -bias)) / std::abs(g);
+        if (bound < best) {
+            best = bound;
+            if (limiting) *limiting = static_cast<std::size_t>(i);
+        }
+    }
+    return best;
+}
+
+namespace {
+
+// log-sum-exp of the element peaks at ζ = 1 with temperature tau·max, and its gradient in W.
+double smoothed_peak(const Eigen::MatrixXd& Vs, const Eigen::MatrixXd& W, const std::vector<int>& force_columns,
+                     double tau, Eigen::MatrixXd* gradient) {
+    const Eigen::MatrixXd Y = Vs * W;
+    const Terms t = terms(Y, force_columns);
+    const double scale = (t.bias + t.control).maxCoeff();
+    const double eps = 1e-9 * scale;
+    Eigen::VectorXd sb(Y.rows()), sc(Y.rows()), h(Y.rows());
+    for (Index i = 0; i < Y.rows(); ++i) {
+        sb(i) = std::sqrt(t.bias(i) * t.bias(i) + eps * eps);
+        sc(i) = std::sqrt(t.control(i) * t.control(i) + eps * eps);
+        h(i) = sb(i) + sc(i);
+    }
+    const double hmax = h.maxCoeff(), temperature = tau * hmax;
+    Eigen::VectorXd weight = ((h.array() - hmax) / temperature).exp().matrix();
+    const double total = weight.sum();
+    weight /= total;
+    if (gradient) {
+        Eigen::MatrixXd dY = Eigen::MatrixXd::Zero(Y.rows(), Y.cols());
+        for (Index i = 0; i < Y.rows(); ++i) {
+            dY(i, 0) = weight(i) * Y(i, 0) / sb(i);
+            for (int c : force_columns) dY(i, c + 1) = weight(i) * Y(i, c + 1) / sc(i);
+        }
+        *gradient = Vs.transpose() * dY;
+    }
+    return hmax + temperature * std::log(total);
+}
+
+}  // namespace
+
+Eigen::MatrixXd maximise_capacity(const std::vector<Eigen::MatrixXd>& X, const Eigen::MatrixXd& Vs, Eigen::MatrixXd W,
+                                  const std::vector<int>& force_columns, int max_steps) {
+    const Index m = W.rows(), q = W.cols();
+    Capacity start = worst_direction_capacity(Vs, W, force_columns, std::nullopt);
+    if (!std::isfinite(start.peak_per_unit_force)) return W;
+    W = balanced(W, start.zeta);
+    Eigen::MatrixXd best = W;
+    double best_peak = start.peak_per_unit_force;
+    int steps = 0;
+    // Continuation: a smooth objective first, sharpened towards the true min-max.
+    const std::vector<double> schedule = {3e-2, 1e-2, 3e-3, 1e-3, 3e-4, 1e-4};
+    for (double tau : schedule) {
+        Eigen::MatrixXd G;
+        double phi = smoothed_peak(Vs, W, force_columns, tau, &G);
+        double alpha = -1;
+        int failures = 0;
+        const int budget = steps + max_steps / static_cast<int>(schedule.size());
+        while (steps < budget && failures < 16) {
+            ++steps;
+            const Eigen::VectorXd g = Eigen::Map<const Eigen::VectorXd>(G.data(), m * q);
+            const Eigen::MatrixXd J = eq27_jacobian(X, W);
+            // Tangent part of the gradient: remove its row-space component (min-norm solve).
+            const Eigen::VectorXd tangent = g - J.completeOrthogonalDecomposition().solve(J * g);
+            const double tn = tangent.norm();
+            if (!(tn > 0)) break;
+            if (alpha < 0) alpha = 0.01 * W.norm() / tn;
+            const NewtonResult back =
+                newton_solve(X, W - alpha * Eigen::Map<const Eigen::MatrixXd>(tangent.data(), m, q), 30);
+            bool accepted = false;
+            if (back.converged) {
+                const Capacity c = worst_direction_capacity(Vs, back.W, force_columns, std::nullopt);
+                const Eigen::MatrixXd trial = balanced(back.W, c.zeta);
+                Eigen::MatrixXd G_trial;
+                const double phi_trial = smoothed_peak(Vs, trial, force_columns, tau, &G_trial);
+                if (phi_trial < phi) {
+                    W = trial;
+                    phi = phi_trial;
+                    G = G_trial;
+                    accepted = true;
+                    if (c.peak_per_unit_force < best_peak) {
+                        best_peak = c.peak_per_unit_force;
+                        best = W;
+                    }
+                }
+            }
+            if (accepted) {
+                alpha *= 1.5;
+                failures = 0;
+            } else {
+                alpha *= 0.3;
+                ++failures;
+            }
+        }
+    }
+    return best;
+}
+
+}  // namespace ambc::solve

@@ -1,0 +1,31 @@
+// The bias banks under the flags a controller build uses (-Werror, -Wconversion,
+// -Wdouble-promotion, ...): T = float must do no double arithmetic, and the
+// float currents must agree with the double ones.
+#include <gtest/gtest.h>
+
+#include "asymmetric6/asymmetric6_bias.hpp"
+#include "radial8/radial8_bias.hpp"
+#include "radial8_fail678/radial8_fail678_bias.hpp"
+#include "radial8_fail8/radial8_fail8_bias.hpp"
+#include "threedof/threedof_bias.hpp"
+
+#define AMBC_BIAS_FLOAT_TEST(ns)                                                                         \
+    TEST(BiasFloatVariant, ns) {                                                                         \
+        ambc::ns::Position<float> f{};                                                                   \
+        ambc::ns::Position<double> d{};                                                                  \
+        for (std::size_t k = 0; k < ambc::ns::dof_count; ++k) {                                          \
+            f[k] = 3.0f + static_cast<float>(k);                                                         \
+            d[k] = static_cast<double>(f[k]);                                                            \
+        }                                                                                                \
+        const auto cf = ambc::ns::bias::currents<float>(f);                                              \
+        const auto cd = ambc::ns::bias::currents<double>(d);                                             \
+        for (std::size_t s = 0; s < ambc::ns::bias::coil_count; ++s)                                     \
+            EXPECT_NEAR(static_cast<double>(cf[s]), cd[s], 1e-5 * (1.0 + std::abs(cd[s])));             \
+        ambc::ns::bias::CoilCurrents<float> out{};                                                       \
+        EXPECT_TRUE(ambc::ns::bias::currents<float>(ambc::ns::bias::cases<float>[0].failed, f, out));    \
+    }
+AMBC_BIAS_FLOAT_TEST(radial8)
+AMBC_BIAS_FLOAT_TEST(radial8_fail8)
+AMBC_BIAS_FLOAT_TEST(radial8_fail678)
+AMBC_BIAS_FLOAT_TEST(asymmetric6)
+AMBC_BIAS_FLOAT_TEST(threedof)

@@ -1,0 +1,120 @@
+// Round trip of the emitted bias banks (<name>_bias.hpp): for every case and
+// random forces within its load capacity, the base header's force() of the
+// emitted currents gives the force back (eq 28 into eq 16), and no iron
+// element (legs via the generated flux(), back iron and journal via eq 37)
+// exceeds B_sat at capacity. Built with the flags a controller build uses.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "asymmetric6/asymmetric6_bias.hpp"
+#include "pipeline.hpp"
+#include "radial8/radial8_bias.hpp"
+#include "radial8_fail678/radial8_fail678_bias.hpp"
+#include "radial8_fail8/radial8_fail8_bias.hpp"
+#include "solve/load_capacity.hpp"
+#include "threedof/threedof_bias.hpp"
+
+namespace {
+
+#define AMBC_BIAS_API(ns)                                                                                        \
+    struct ns##_bias_api {                                                                                       \
+        static constexpr const char* spec = #ns;                                                                 \
+        static constexpr std::size_t p = ambc::ns::dof_count;                                                    \
+        static constexpr std::size_t m = ambc::ns::coil_count;                                                   \
+        static constexpr std::size_t coils = ambc::ns::bias::coil_count;                                         \
+        static constexpr std::size_t case_count = ambc::ns::bias::case_count;                                    \
+        using Force = ambc::ns::Position<double>;                                                                \
+        using Out = ambc::ns::bias::CoilCurrents<double>;                                                        \
+        static Out currents_of_case(std::size_t k, const Force& f) {                                             \
+            return ambc::ns::bias::currents<double>(ambc::ns::bias::cases<double>[k], f);                        \
+        }                                                                                                        \
+        static Out currents(const Force& f) { return ambc::ns::bias::currents<double>(f); }                      \
+        static bool currents_masked(std::uint64_t bits, const Force& f, Out& out) {                              \
+            ambc::ns::bias::fault_mask mask{};                                                                   \
+            for (std::size_t s = 0; s < coils; ++s)                                                              \
+                if ((bits >> s) & 1u) mask = mask.with_failed(s);                                                \
+            return ambc::ns::bias::currents<double>(mask, f, out);                                               \
+        }                                                                                                        \
+        static std::uint64_t mask_of_case(std::size_t k) { return ambc::ns::bias::cases<double>[k].failed.bits; } \
+        static double capacity_of_case(std::size_t k) { return ambc::ns::bias::cases<double>[k].load_capacity; }  \
+        static Force force(const ambc::ns::Currents<double>& i) {                                                \
+            return ambc::ns::force<double>(i, ambc::ns::nominal_position<double>);                               \
+        }                                                                                                        \
+        static ambc::ns::PoleVector<double> flux(const ambc::ns::Currents<double>& i) {                          \
+            return ambc::ns::flux<double>(i, ambc::ns::nominal_position<double>);                                \
+        }                                                                                                        \
+        static void float_instantiation() {                                                                      \
+            ambc::ns::Position<float> f{};                                                                       \
+            auto a = ambc::ns::bias::currents<float>(f);                                                         \
+            ambc::ns::bias::CoilCurrents<float> b{};                                                             \
+            static_cast<void>(ambc::ns::bias::currents<float>(ambc::ns::bias::fault_mask{}, f, b));              \
+            static_cast<void>(a);                                                                                \
+        }                                                                                                        \
+    };
+AMBC_BIAS_API(radial8)
+AMBC_BIAS_API(radial8_fail8)
+AMBC_BIAS_API(radial8_fail678)
+AMBC_BIAS_API(asymmetric6)
+AMBC_BIAS_API(threedof)
+
+template <typename Api>
+class BiasRoundTrip : public ::testing::Test {};
+using Banks = ::testing::Types<radial8_bias_api, radial8_fail8_bias_api, radial8_fail678_bias_api, asymmetric6_bias_api,
+                               threedof_bias_api>;
+TYPED_TEST_SUITE(BiasRoundTrip, Banks);
+
+TYPED_TEST(BiasRoundTrip, ForceOfCurrentsIsTheForceAndFluxStaysBelowSaturation) {
+    using Api = TypeParam;
+    Api::float_instantiation();
+    const auto c = ambc::compile_spec_file(std::string(AMBC_SOURCE_DIR) + "/specs/" + Api::spec + ".yaml");
+    const auto& a = c.model.actuator;
+    const auto& lin = *c.linearization;
+    const Eigen::MatrixXd K_plus = c.nominal.K.completeOrthogonalDecomposition().pseudoInverse();
+    const double bsat = *lin.saturation;
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    ASSERT_GE(Api::case_count, 1u);
+    for (std::size_t k = 0; k < Api::case_count; ++k) {
+        const double capacity = Api::capacity_of_case(k);
+        ASSERT_GT(capacity, 0);
+        for (int sample = 0; sample < 40; ++sample) {
+            // A random direction over the capacity dofs, at a random fraction of the capacity
+            // (the last samples exactly at it).
+            typename Api::Force F{};
+            double norm = 0;
+            for (int d : lin.capacity_dofs) {
+                F[static_cast<std::size_t>(d)] = gauss(rng);
+                norm += F[static_cast<std::size_t>(d)] * F[static_cast<std::size_t>(d)];
+            }
+            const double size = (sample >= 30 ? 1.0 : unit(rng)) * capacity / std::sqrt(norm);
+            for (auto& v : F) v *= size;
+            const auto out = k == 0 && sample % 2 ? Api::currents(F) : Api::currents_of_case(k, F);
+            typename Api::Out switched{};
+            ASSERT_TRUE(Api::currents_masked(Api::mask_of_case(k), F, switched));
+            for (std::size_t s = 0; s < Api::coils; ++s) EXPECT_EQ(switched[s], out[s]);
+            // Coil currents -> pole currents -> the base header's independent currents.
+            Eigen::VectorXd I = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(a.poles.size()));
+            for (std::size_t s = 0; s < Api::coils; ++s)
+                for (const auto& member : a.coils.sets[s].members) I(member.pole) = member.sign * out[s];
+            const Eigen::VectorXd i_hat = K_plus * I;
+            std::array<double, Api::m> currents{};
+            for (std::size_t j = 0; j < Api::m; ++j) currents[j] = i_hat(static_cast<Eigen::Index>(j));
+            const auto back = Api::force(currents);
+            for (std::size_t d = 0; d < Api::p; ++d)
+                EXPECT_NEAR(back[d], F[d], 1e-9 * capacity) << Api::spec << " case " << k << " dof " << d;
+            // Flux everywhere at or below B_sat (legs from the generated flux(), iron from eq 37).
+            const auto B = Api::flux(currents);
+            const auto map = ambc::solve::stator_flux_map(a);
+            Eigen::VectorXd b(static_cast<Eigen::Index>(B.size()));
+            for (std::size_t j = 0; j < B.size(); ++j) b(static_cast<Eigen::Index>(j)) = B[j];
+            const double peak = (map.S * b).cwiseAbs().maxCoeff();
+            EXPECT_LE(peak, bsat * (1 + 1e-9)) << Api::spec << " case " << k << " at |F| " << size * std::sqrt(norm);
+        }
+    }
+}
+
+}  // namespace
