@@ -6,10 +6,11 @@ target_link_libraries(bench_derivation PRIVATE ambc_compiler benchmark::benchmar
 
 # The generated force() against an Eigen dynamic-size evaluation of the same model.
 set(AMBC_BENCH_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)
-add_custom_command(OUTPUT ${AMBC_BENCH_GENERATED}/radial8/radial8.hpp
+add_custom_command(OUTPUT ${AMBC_BENCH_GENERATED}/radial8/radial8.hpp ${AMBC_BENCH_GENERATED}/radial8/radial8_bias.hpp
   COMMAND $<TARGET_FILE:ambc> compile ${PROJECT_SOURCE_DIR}/specs/radial8.yaml -o ${AMBC_BENCH_GENERATED} > /dev/null
   DEPENDS ambc ${PROJECT_SOURCE_DIR}/specs/radial8.yaml)
-add_custom_target(bench_generated_headers DEPENDS ${AMBC_BENCH_GENERATED}/radial8/radial8.hpp)
+add_custom_target(bench_generated_headers DEPENDS ${AMBC_BENCH_GENERATED}/radial8/radial8.hpp
+                                                  ${AMBC_BENCH_GENERATED}/radial8/radial8_bias.hpp)
 add_executable(bench_force bench_force.cpp)
 add_dependencies(bench_force bench_generated_headers)
 target_include_directories(bench_force PRIVATE ${AMBC_BENCH_GENERATED})
@@ -21,3 +22,9 @@ add_dependencies(bench_compile ambc)
 target_compile_definitions(bench_compile PRIVATE AMBC_BINARY="$<TARGET_FILE:ambc>"
                                                  AMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(bench_compile PRIVATE benchmark::benchmark_main)
+
+# The emitted bias bank (eq 28) against a dynamic-size Eigen evaluation, and the emitted eq 69-73 solver.
+add_executable(bench_bias bench_bias.cpp)
+add_dependencies(bench_bias bench_generated_headers)
+target_include_directories(bench_bias PRIVATE ${AMBC_BENCH_GENERATED})
+target_link_libraries(bench_bias PRIVATE ambc::runtime Eigen3::Eigen benchmark::benchmark_main)

@@ -36,7 +36,7 @@ std::vector<emit::GeneratedFile> generate_files(const Compilation& compilation) 
     files.push_back(
         {name + "/" + name + ".json", emit::json_report(compilation.model, compilation.nominal, lin).dump(2) + "\n"});
     // The bias header exists only when the base case could be linearized.
-    if (lin && lin->cases.front().feasible) files.push_back(emit::emit_bias_header(compilation.model, *lin));
+    if (lin && lin->cases.front().feasible) files.push_back(emit::emit_bias_header(compilation.model, compilation.nominal, *lin));
     return files;
 }
 

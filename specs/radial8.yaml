@@ -19,3 +19,4 @@ iron:
   saturation: 1.2      # B_sat [T]
   back_iron: {area: A} # "the flux path areas in the back iron and in the journal
   journal: {area: A}   #  are the same as the pole face area"
+faults: [[8], [7, 8], [6, 7, 8]]   # failure cases solved in advance (bias paper §5.1)

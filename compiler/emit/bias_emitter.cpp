@@ -26,7 +26,8 @@ constexpr std::size_t max_table_coils = 10;
 
 }  // namespace
 
-GeneratedFile emit_bias_header(const model::MagneticModel& model, const solve::LinearizationResult& result) {
+GeneratedFile emit_bias_header(const model::MagneticModel& model, const solve::NominalModel& nominal,
+                               const solve::LinearizationResult& result) {
     const auto& a = model.actuator;
     const std::size_t sets = a.coils.sets.size(), p = model.dof_count;
     data context;
@@ -118,6 +119,23 @@ GeneratedFile emit_bias_header(const model::MagneticModel& model, const solve::L
         context.set("sorted_masks", keys + "}}");
         context.set("sorted_cases", values + "}}");
     }
+    // X_j in coil currents, every coil alive: T' (-V'D_jV) T with T the sets' sign pattern.
+    Eigen::MatrixXd sign_pattern = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(a.poles.size()), static_cast<Eigen::Index>(sets));
+    for (std::size_t s = 0; s < sets; ++s)
+        for (const auto& m : a.coils.sets[s].members) sign_pattern(m.pole, static_cast<Eigen::Index>(s)) = m.sign;
+    std::string xs = "{{\n";
+    for (std::size_t j = 0; j < p; ++j) {
+        const Eigen::MatrixXd VT = nominal.V * sign_pattern;
+        const Eigen::MatrixXd X = -(VT.transpose() * nominal.energy_gradient[j].asDiagonal() * VT);
+        xs += "    {{\n";
+        for (Eigen::Index r = 0; r < X.rows(); ++r) {
+            std::vector<double> row(static_cast<std::size_t>(X.cols()));
+            for (Eigen::Index c2 = 0; c2 < X.cols(); ++c2) row[static_cast<std::size_t>(c2)] = X(r, c2);
+            xs += "        " + braced(row) + (r + 1 < X.rows() ? ",\n" : "\n");
+        }
+        xs += std::string("    }}") + (j + 1 < p ? ",\n" : "\n");
+    }
+    context.set("X_coil", xs + "}}");
     return {a.name + "/" + a.name + "_bias.hpp", render_template("bias.hpp.mustache", context)};
 }
 

@@ -6,9 +6,11 @@
 #include "emit/header_emitter.hpp"
 #include "model/magnetic_model.hpp"
 #include "solve/fault_cases.hpp"
+#include "solve/nominal.hpp"
 
 namespace ambc::emit {
 
-GeneratedFile emit_bias_header(const model::MagneticModel& model, const solve::LinearizationResult& result);
+GeneratedFile emit_bias_header(const model::MagneticModel& model, const solve::NominalModel& nominal,
+                               const solve::LinearizationResult& result);
 
 }  // namespace ambc::emit

@@ -124,6 +124,7 @@ struct Solver {
         return std::nullopt;
     }
 
+    // extra_candidates: pole currents (n x (p+1)) of solutions of other cases.
     void solve(CaseSolution& c, const std::vector<MatrixXd>& extra_candidates) const {
         const auto m = c.K.cols();
         const std::size_t p = model.dof_count;
@@ -146,11 +147,14 @@ struct Solver {
         std::vector<MatrixXd> candidates = multistart(X, spec.starts, case_seed(spec.seed, c.failed_sets));
         c.solutions_found = static_cast<int>(candidates.size());
         std::vector<std::string> origins(candidates.size(), "multistart");
-        for (const auto& W : extra_candidates)
-            if (auto v = verified(X, W)) {
+        for (const auto& pole_currents : extra_candidates) {
+            const auto transferred = exact_transfer(nominal.V, c.K, pole_currents);
+            if (!transferred) continue;  // eq 49 has no solution: this case lost flux patterns
+            if (auto v = verified(X, *transferred)) {
                 candidates.push_back(*v);
                 origins.push_back("exact transfer (eq 49-50) from a case with more coils");
             }
+        }
         if (candidates.empty()) {
             const auto count = eq27_count(static_cast<std::size_t>(m), p);
             c.reason = "no W satisfies eq 27 to 1e-10 from " + std::to_string(spec.starts) + " starts of eq 69-73";

@@ -25,6 +25,9 @@
 //   coil 8 (bit 7): pole +8
 // Cases (index: failed poles, c0 [sqrt(N)], load capacity at c0 [N, or N*m]):
 //   0: failed none  (mask 0)
+//   1: failed 8  (mask 128)
+//   2: failed 7 8  (mask 192)
+//   3: failed 6 7 8  (mask 224)
 #pragma once
 
 #include <array>
@@ -36,7 +39,7 @@
 namespace ambc::radial8::bias {
 
 inline constexpr std::size_t coil_count = 8;  // coils as the spec's coil sets number them
-inline constexpr std::size_t case_count = 1;
+inline constexpr std::size_t case_count = 4;
 
 // Which coils have failed: bit s set = coil s+1 carries no current.
 struct fault_mask {
@@ -71,7 +74,37 @@ inline constexpr std::array<Case<T>, case_count> cases = {{
           {{T(0.004243040245610967), T(-6.055037383739884e-09)}},
           {{T(-0.0030002816027598603), T(-0.0030002901658850905)}},
           {{T(6.055039509422715e-09), T(0.004243042070349559)}},
-          {{T(0.003000284748554819), T(-0.003000276185445066)}}}}}
+          {{T(0.003000284748554819), T(-0.003000276185445066)}}}}},
+    Case<T>{fault_mask{128u}, T(23.720129738632764), T(562.6445548175701),
+      {{T(-4.7746512455624925), T(-4.310561837195046e-06), T(-4.774650218883589), T(-6.472539640626914e-13), T(-4.774651245562792), T(-4.310561613596125e-06), T(-4.774650218882975), T(0.0)}},
+      {{{{T(-0.007243324996832085), T(0.003000282241586865)}},
+          {{T(-3.1457949592496875e-09), T(0.0060005663535389895)}},
+          {{T(-0.0030002908046987487), T(-0.0012427658853619602)}},
+          {{T(-0.0060005694993184745), T(0.006000552373098963)}},
+          {{T(0.0012427554975136125), T(0.0030002701315120952)}},
+          {{T(-0.0060005663535235175), T(-1.3980440028962271e-08)}},
+          {{T(-0.0030002786946197266), T(0.007243318258460924)}},
+          {{T(0.0), T(0.0)}}}}},
+    Case<T>{fault_mask{192u}, T(21.697480303866612), T(470.78065153667967),
+      {{T(5.730466742258751), T(1.114250812328748), T(6.85024667732464), T(6.8613757537392015), T(1.1287808365658996), T(5.738145357819822), T(0.0), T(0.0)}},
+      {{{{T(0.006160496941775142), T(-0.0028861784317740498)}},
+          {{T(-0.0020104445166433975), T(-0.006213785427942301)}},
+          {{T(0.0010401983098632392), T(0.00041349568572270117)}},
+          {{T(-0.0010498114666745088), T(-0.00035496761363339456)}},
+          {{T(0.005813563427618876), T(-0.0029327629717021513)}},
+          {{T(-0.0023037956368508507), T(-0.006391345287068912)}},
+          {{T(0.0), T(0.0)}},
+          {{T(0.0), T(0.0)}}}}},
+    Case<T>{fault_mask{224u}, T(16.010648033788588), T(256.3408504618584),
+      {{T(4.150146077011059), T(0.14205365569644443), T(-0.17307759811721468), T(0.1420536556023413), T(4.150146076991533), T(0.0), T(0.0), T(0.0)}},
+      {{{{T(0.006537847737199363), T(-0.008025181713433721)}},
+          {{T(-4.0871247769087967e-13), T(-0.01605036342511908)}},
+          {{T(7.614512367997325e-19), T(-0.016050363428043182)}},
+          {{T(4.0871102827300426e-13), T(-0.016050363425119077)}},
+          {{T(-0.006537847737199363), T(-0.008025181713606055)}},
+          {{T(0.0), T(0.0)}},
+          {{T(0.0), T(0.0)}},
+          {{T(0.0), T(0.0)}}}}}
 }};
 
 // fault mask -> case index, -1 where no linearization exists or none was asked for.
@@ -83,13 +116,13 @@ inline constexpr std::array<std::int16_t, 256> case_of_mask = {{0, -1, -1, -1, -
     -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1,
     -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1,
     -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1,
+    1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1,
     -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1,
     -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1,
     -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1,
+    2, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1,
     -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1,
-    -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1,
-    -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1,
-    -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1,
+    3, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1,
     -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1}};
 
 [[nodiscard]] constexpr int case_index(fault_mask mask) noexcept {
@@ -123,6 +156,195 @@ constexpr bool currents(fault_mask mask, const Position<T>& force, CoilCurrents<
     }
     out = currents<T>(cases<T>[static_cast<std::size_t>(index)], force);
     return true;
+}
+
+// ---- Re-solving W in firmware (eq 69-73) -----------------------------------
+// For a failure case nobody precomputed: the same iteration the compiler runs,
+// fixed-size and allocation-free. Unknowns are the coil currents per column of
+// W (coil_count x (dof_count+1), bias column first, in A/sqrt(N)); a failed
+// coil's row is held at zero. Each step is the minimum-norm step of eq 72,
+// dW = -J'(JJ' + lambda I)^-1 r, with a Tikhonov lambda of 1e-13 relative that
+// only matters where eq 27's equations are dependent, and Δ of eq 73 halved
+// until the residual falls. F_j = w' X_coil[j] w for coil currents w.
+inline constexpr std::size_t w_columns = dof_count + 1;
+inline constexpr std::size_t equations = dof_count * w_columns * (w_columns + 1) / 2;
+inline constexpr std::size_t unknowns = coil_count * w_columns;
+
+template <typename T = double>
+using CoilW = std::array<std::array<T, w_columns>, coil_count>;
+
+// X_j at the nominal position in coil currents (every coil alive) [N/A^2].
+template <typename T = double>
+inline constexpr std::array<std::array<std::array<T, coil_count>, coil_count>, dof_count> X_coil = {{
+    {{
+        {{T(9.25513195747553), T(-2.6332497542304676), T(-1.5425219929125884), T(-0.45179423159470944), T(2.220446049250313e-16), T(-0.45179423159470933), T(-1.5425219929125884), T(-2.6332497542304676)}},
+        {{T(-2.633249754230468), T(6.544366567907274), T(-1.0907277613178792), T(-1.6653345369377348e-16), T(0.45179423159470944), T(-1.1102230246251565e-16), T(-1.0907277613178792), T(-2.1814555226357584)}},
+        {{T(-1.5425219929125886), T(-1.090727761317879), T(-0.0), T(1.0907277613178792), T(1.5425219929125886), T(1.0907277613178792), T(-0.0), T(-1.0907277613178792)}},
+        {{T(-0.45179423159470944), T(1.6653345369377348e-16), T(1.0907277613178792), T(-6.544366567907274), T(2.6332497542304676), T(2.1814555226357584), T(1.0907277613178792), T(1.1102230246251565e-16)}},
+        {{T(-2.220446049250313e-16), T(0.45179423159470944), T(1.5425219929125884), T(2.6332497542304676), T(-9.25513195747553), T(2.6332497542304676), T(1.5425219929125884), T(0.45179423159470933)}},
+        {{T(-0.45179423159470944), T(2.220446049250313e-16), T(1.0907277613178792), T(2.1814555226357584), T(2.6332497542304676), T(-6.544366567907274), T(1.0907277613178792), T(1.1102230246251565e-16)}},
+        {{T(-1.5425219929125886), T(-1.090727761317879), T(-0.0), T(1.0907277613178792), T(1.5425219929125886), T(1.0907277613178792), T(-0.0), T(-1.0907277613178792)}},
+        {{T(-2.6332497542304676), T(-2.1814555226357584), T(-1.0907277613178792), T(-0.0), T(0.45179423159470944), T(-1.1102230246251565e-16), T(-1.0907277613178792), T(6.544366567907274)}}
+    }},
+    {{
+        {{T(-0.0), T(-1.090727761317879), T(-1.5425219929125886), T(-1.090727761317879), T(-0.0), T(1.0907277613178792), T(1.5425219929125886), T(1.0907277613178792)}},
+        {{T(-1.0907277613178792), T(6.544366567907274), T(-2.633249754230468), T(-2.1814555226357584), T(-1.0907277613178792), T(-1.6653345369377348e-16), T(0.45179423159470944), T(-1.1102230246251565e-16)}},
+        {{T(-1.5425219929125884), T(-2.6332497542304676), T(9.25513195747553), T(-2.6332497542304676), T(-1.5425219929125884), T(-0.4517942315947094), T(2.220446049250313e-16), T(-0.45179423159470933)}},
+        {{T(-1.0907277613178792), T(-2.1814555226357584), T(-2.633249754230468), T(6.544366567907274), T(-1.0907277613178792), T(-1.6653345369377348e-16), T(0.45179423159470944), T(-1.1102230246251565e-16)}},
+        {{T(-0.0), T(-1.090727761317879), T(-1.5425219929125886), T(-1.090727761317879), T(-0.0), T(1.0907277613178792), T(1.5425219929125886), T(1.0907277613178792)}},
+        {{T(1.0907277613178792), T(1.6653345369377348e-16), T(-0.4517942315947095), T(1.6653345369377348e-16), T(1.0907277613178792), T(-6.544366567907274), T(2.6332497542304676), T(2.1814555226357584)}},
+        {{T(1.5425219929125884), T(0.45179423159470944), T(-2.220446049250313e-16), T(0.45179423159470944), T(1.5425219929125884), T(2.6332497542304676), T(-9.25513195747553), T(2.6332497542304676)}},
+        {{T(1.0907277613178792), T(2.220446049250313e-16), T(-0.45179423159470944), T(2.220446049250313e-16), T(1.0907277613178792), T(2.1814555226357584), T(2.6332497542304676), T(-6.544366567907274)}}
+    }}
+}};
+
+// r: the upper triangle of W'X_jW - M_j for every j (eq 27), dof by dof.
+template <typename T = double>
+constexpr std::array<T, equations> eq27_residual(const CoilW<T>& W) noexcept {
+    std::array<T, equations> r{};
+    std::size_t row = 0;
+    for (std::size_t j = 0; j < dof_count; ++j)
+        for (std::size_t a = 0; a < w_columns; ++a)
+            for (std::size_t b = a; b < w_columns; ++b) {
+                T sum = T(0);
+                for (std::size_t s = 0; s < coil_count; ++s) {
+                    T xw = T(0);
+                    for (std::size_t t = 0; t < coil_count; ++t) xw += X_coil<T>[j][s][t] * W[t][b];
+                    sum += W[s][a] * xw;
+                }
+                r[row++] = sum - ((a == 0 && b == j + 1) ? T(0.5) : T(0));
+            }
+    return r;
+}
+
+// d r / d W (eq 69), unknown index = column * coil_count + coil; failed coils' columns zero.
+template <typename T = double>
+constexpr void eq27_jacobian(const CoilW<T>& W, fault_mask failed,
+                             std::array<std::array<T, unknowns>, equations>& J) noexcept {
+    J = {};
+    std::size_t row = 0;
+    for (std::size_t j = 0; j < dof_count; ++j)
+        for (std::size_t a = 0; a < w_columns; ++a)
+            for (std::size_t b = a; b < w_columns; ++b) {
+                for (std::size_t s = 0; s < coil_count; ++s) {
+                    if ((failed.bits >> s) & 1u) continue;
+                    T xa = T(0), xb = T(0);
+                    for (std::size_t t = 0; t < coil_count; ++t) {
+                        xa += X_coil<T>[j][s][t] * W[t][a];
+                        xb += X_coil<T>[j][s][t] * W[t][b];
+                    }
+                    J[row][a * coil_count + s] += xb;
+                    J[row][b * coil_count + s] += xa;
+                }
+                ++row;
+            }
+}
+
+template <typename T>
+constexpr T squared_norm(const std::array<T, equations>& r) noexcept {
+    T sum = T(0);
+    for (T v : r) sum += v * v;
+    return sum;
+}
+
+template <typename T>
+constexpr T magnitude(T v) noexcept { return v < T(0) ? -v : v; }
+
+// One damped minimum-norm step (eq 72-73). Returns false when no step lowers the residual.
+template <typename T = double>
+constexpr bool newton_step(CoilW<T>& W, fault_mask failed) noexcept {
+    const auto r = eq27_residual<T>(W);
+    std::array<std::array<T, unknowns>, equations> J{};
+    eq27_jacobian<T>(W, failed, J);
+    std::array<std::array<T, equations + 1>, equations> A{};  // [JJ' + lambda I | r]
+    T trace = T(0);
+    for (std::size_t i = 0; i < equations; ++i) {
+        for (std::size_t k = 0; k < equations; ++k) {
+            T sum = T(0);
+            for (std::size_t u = 0; u < unknowns; ++u) sum += J[i][u] * J[k][u];
+            A[i][k] = sum;
+        }
+        trace += A[i][i];
+        A[i][equations] = r[i];
+    }
+    const T lambda = T(1e-13) * trace / T(equations);
+    for (std::size_t i = 0; i < equations; ++i) A[i][i] += lambda;
+    for (std::size_t c = 0; c < equations; ++c) {  // Gaussian elimination, partial pivoting
+        std::size_t pivot = c;
+        for (std::size_t i = c + 1; i < equations; ++i)
+            if (magnitude(A[i][c]) > magnitude(A[pivot][c])) pivot = i;
+        if (A[pivot][c] == T(0)) return false;
+        if (pivot != c) {
+            const auto row = A[c];
+            A[c] = A[pivot];
+            A[pivot] = row;
+        }
+        for (std::size_t i = c + 1; i < equations; ++i) {
+            const T f = A[i][c] / A[c][c];
+            for (std::size_t k = c; k <= equations; ++k) A[i][k] -= f * A[c][k];
+        }
+    }
+    std::array<T, equations> y{};
+    for (std::size_t i = equations; i-- > 0;) {
+        T sum = A[i][equations];
+        for (std::size_t k = i + 1; k < equations; ++k) sum -= A[i][k] * y[k];
+        y[i] = sum / A[i][i];
+    }
+    const T before = squared_norm(r);
+    T delta = T(1);
+    for (int halving = 0; halving < 30; ++halving, delta *= T(0.5)) {
+        CoilW<T> trial = W;
+        for (std::size_t a = 0; a < w_columns; ++a)
+            for (std::size_t s = 0; s < coil_count; ++s) {
+                T step = T(0);
+                for (std::size_t i = 0; i < equations; ++i) step += J[i][a * coil_count + s] * y[i];
+                trial[s][a] -= delta * step;
+            }
+        if (squared_norm(eq27_residual<T>(trial)) < before) {
+            W = trial;
+            return true;
+        }
+    }
+    return false;
+}
+
+// Iterates from W (failed coils' rows are zeroed first) until max |r| <= tolerance.
+// Returns the iterations used, or -1 if it did not get there.
+template <typename T = double>
+constexpr int solve_linearization(CoilW<T>& W, fault_mask failed, T tolerance = T(0.5e-10),
+                                  int max_iterations = 50) noexcept {
+    for (std::size_t s = 0; s < coil_count; ++s)
+        if ((failed.bits >> s) & 1u) W[s] = {};
+    for (int it = 0; it <= max_iterations; ++it) {
+        const auto r = eq27_residual<T>(W);
+        T worst = T(0);
+        for (T v : r) worst = magnitude(v) > worst ? magnitude(v) : worst;
+        if (worst <= tolerance) return it;
+        if (it == max_iterations || !newton_step<T>(W, failed)) break;
+    }
+    return -1;
+}
+
+// A solved W as a bank entry of eq 28 at bias c0 (no capacity: that needs the iron model).
+template <typename T = double>
+constexpr Case<T> make_case(const CoilW<T>& W, fault_mask failed, T c0) noexcept {
+    Case<T> c{failed, c0, T(0), {}, {}};
+    for (std::size_t s = 0; s < coil_count; ++s) {
+        c.bias_currents[s] = c0 * W[s][0];
+        for (std::size_t k = 0; k < dof_count; ++k) c.gain[s][k] = W[s][k + 1] / c0;
+    }
+    return c;
+}
+
+// A bank entry's W back (the inverse of make_case): a start for solve_linearization.
+template <typename T = double>
+constexpr CoilW<T> case_w(const Case<T>& c) noexcept {
+    CoilW<T> W{};
+    for (std::size_t s = 0; s < coil_count; ++s) {
+        W[s][0] = c.bias_currents[s] / c.c0;
+        for (std::size_t k = 0; k < dof_count; ++k) W[s][k + 1] = c.gain[s][k] * c.c0;
+    }
+    return W;
 }
 
 }  // namespace ambc::radial8::bias

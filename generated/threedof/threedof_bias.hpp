@@ -109,4 +109,197 @@ constexpr bool currents(fault_mask mask, const Position<T>& force, CoilCurrents<
     return true;
 }
 
+// ---- Re-solving W in firmware (eq 69-73) -----------------------------------
+// For a failure case nobody precomputed: the same iteration the compiler runs,
+// fixed-size and allocation-free. Unknowns are the coil currents per column of
+// W (coil_count x (dof_count+1), bias column first, in A/sqrt(N)); a failed
+// coil's row is held at zero. Each step is the minimum-norm step of eq 72,
+// dW = -J'(JJ' + lambda I)^-1 r, with a Tikhonov lambda of 1e-13 relative that
+// only matters where eq 27's equations are dependent, and Δ of eq 73 halved
+// until the residual falls. F_j = w' X_coil[j] w for coil currents w.
+inline constexpr std::size_t w_columns = dof_count + 1;
+inline constexpr std::size_t equations = dof_count * w_columns * (w_columns + 1) / 2;
+inline constexpr std::size_t unknowns = coil_count * w_columns;
+
+template <typename T = double>
+using CoilW = std::array<std::array<T, w_columns>, coil_count>;
+
+// X_j at the nominal position in coil currents (every coil alive) [N/A^2].
+template <typename T = double>
+inline constexpr std::array<std::array<std::array<T, coil_count>, coil_count>, dof_count> X_coil = {{
+    {{
+        {{T(1.6755160819145563), T(-0.4188790204786391), T(-0.4188790204786391), T(-0.0), T(-0.4188790204786391), T(-0.4188790204786391)}},
+        {{T(-0.4188790204786391), T(-0.0), T(-0.0), T(0.4188790204786391), T(-0.0), T(-0.0)}},
+        {{T(-0.4188790204786391), T(-0.0), T(-0.0), T(0.4188790204786391), T(-0.0), T(-0.0)}},
+        {{T(-0.0), T(0.4188790204786391), T(0.4188790204786391), T(-1.6755160819145563), T(0.4188790204786391), T(0.4188790204786391)}},
+        {{T(-0.4188790204786391), T(-0.0), T(-0.0), T(0.4188790204786391), T(-0.0), T(-0.0)}},
+        {{T(-0.4188790204786391), T(-0.0), T(-0.0), T(0.4188790204786391), T(-0.0), T(-0.0)}}
+    }},
+    {{
+        {{T(-0.0), T(-0.4188790204786391), T(-0.4188790204786391), T(-0.0), T(0.4188790204786391), T(0.4188790204786391)}},
+        {{T(-0.4188790204786391), T(1.6755160819145563), T(-0.8377580409572782), T(-0.4188790204786391), T(-0.0), T(-0.0)}},
+        {{T(-0.4188790204786391), T(-0.8377580409572782), T(1.6755160819145563), T(-0.4188790204786391), T(-0.0), T(-0.0)}},
+        {{T(-0.0), T(-0.4188790204786391), T(-0.4188790204786391), T(-0.0), T(0.4188790204786391), T(0.4188790204786391)}},
+        {{T(0.4188790204786391), T(-0.0), T(-0.0), T(0.4188790204786391), T(-1.6755160819145563), T(0.8377580409572782)}},
+        {{T(0.4188790204786391), T(-0.0), T(-0.0), T(0.4188790204786391), T(0.8377580409572782), T(-1.6755160819145563)}}
+    }},
+    {{
+        {{T(-0.0), T(-0.010471975511965978), T(0.010471975511965978), T(-0.0), T(-0.010471975511965978), T(0.010471975511965978)}},
+        {{T(-0.01047197551196598), T(0.041887902047863905), T(-1.734723475976807e-18), T(-0.01047197551196598), T(-0.020943951023931956), T(-1.734723475976807e-18)}},
+        {{T(0.01047197551196598), T(1.734723475976807e-18), T(-0.041887902047863905), T(0.01047197551196598), T(1.734723475976807e-18), T(0.020943951023931956)}},
+        {{T(-0.0), T(-0.010471975511965978), T(0.010471975511965978), T(-0.0), T(-0.010471975511965978), T(0.010471975511965978)}},
+        {{T(-0.01047197551196598), T(-0.020943951023931956), T(-1.734723475976807e-18), T(-0.01047197551196598), T(0.041887902047863905), T(-1.734723475976807e-18)}},
+        {{T(0.01047197551196598), T(1.734723475976807e-18), T(0.020943951023931956), T(0.01047197551196598), T(1.734723475976807e-18), T(-0.041887902047863905)}}
+    }}
+}};
+
+// r: the upper triangle of W'X_jW - M_j for every j (eq 27), dof by dof.
+template <typename T = double>
+constexpr std::array<T, equations> eq27_residual(const CoilW<T>& W) noexcept {
+    std::array<T, equations> r{};
+    std::size_t row = 0;
+    for (std::size_t j = 0; j < dof_count; ++j)
+        for (std::size_t a = 0; a < w_columns; ++a)
+            for (std::size_t b = a; b < w_columns; ++b) {
+                T sum = T(0);
+                for (std::size_t s = 0; s < coil_count; ++s) {
+                    T xw = T(0);
+                    for (std::size_t t = 0; t < coil_count; ++t) xw += X_coil<T>[j][s][t] * W[t][b];
+                    sum += W[s][a] * xw;
+                }
+                r[row++] = sum - ((a == 0 && b == j + 1) ? T(0.5) : T(0));
+            }
+    return r;
+}
+
+// d r / d W (eq 69), unknown index = column * coil_count + coil; failed coils' columns zero.
+template <typename T = double>
+constexpr void eq27_jacobian(const CoilW<T>& W, fault_mask failed,
+                             std::array<std::array<T, unknowns>, equations>& J) noexcept {
+    J = {};
+    std::size_t row = 0;
+    for (std::size_t j = 0; j < dof_count; ++j)
+        for (std::size_t a = 0; a < w_columns; ++a)
+            for (std::size_t b = a; b < w_columns; ++b) {
+                for (std::size_t s = 0; s < coil_count; ++s) {
+                    if ((failed.bits >> s) & 1u) continue;
+                    T xa = T(0), xb = T(0);
+                    for (std::size_t t = 0; t < coil_count; ++t) {
+                        xa += X_coil<T>[j][s][t] * W[t][a];
+                        xb += X_coil<T>[j][s][t] * W[t][b];
+                    }
+                    J[row][a * coil_count + s] += xb;
+                    J[row][b * coil_count + s] += xa;
+                }
+                ++row;
+            }
+}
+
+template <typename T>
+constexpr T squared_norm(const std::array<T, equations>& r) noexcept {
+    T sum = T(0);
+    for (T v : r) sum += v * v;
+    return sum;
+}
+
+template <typename T>
+constexpr T magnitude(T v) noexcept { return v < T(0) ? -v : v; }
+
+// One damped minimum-norm step (eq 72-73). Returns false when no step lowers the residual.
+template <typename T = double>
+constexpr bool newton_step(CoilW<T>& W, fault_mask failed) noexcept {
+    const auto r = eq27_residual<T>(W);
+    std::array<std::array<T, unknowns>, equations> J{};
+    eq27_jacobian<T>(W, failed, J);
+    std::array<std::array<T, equations + 1>, equations> A{};  // [JJ' + lambda I | r]
+    T trace = T(0);
+    for (std::size_t i = 0; i < equations; ++i) {
+        for (std::size_t k = 0; k < equations; ++k) {
+            T sum = T(0);
+            for (std::size_t u = 0; u < unknowns; ++u) sum += J[i][u] * J[k][u];
+            A[i][k] = sum;
+        }
+        trace += A[i][i];
+        A[i][equations] = r[i];
+    }
+    const T lambda = T(1e-13) * trace / T(equations);
+    for (std::size_t i = 0; i < equations; ++i) A[i][i] += lambda;
+    for (std::size_t c = 0; c < equations; ++c) {  // Gaussian elimination, partial pivoting
+        std::size_t pivot = c;
+        for (std::size_t i = c + 1; i < equations; ++i)
+            if (magnitude(A[i][c]) > magnitude(A[pivot][c])) pivot = i;
+        if (A[pivot][c] == T(0)) return false;
+        if (pivot != c) {
+            const auto row = A[c];
+            A[c] = A[pivot];
+            A[pivot] = row;
+        }
+        for (std::size_t i = c + 1; i < equations; ++i) {
+            const T f = A[i][c] / A[c][c];
+            for (std::size_t k = c; k <= equations; ++k) A[i][k] -= f * A[c][k];
+        }
+    }
+    std::array<T, equations> y{};
+    for (std::size_t i = equations; i-- > 0;) {
+        T sum = A[i][equations];
+        for (std::size_t k = i + 1; k < equations; ++k) sum -= A[i][k] * y[k];
+        y[i] = sum / A[i][i];
+    }
+    const T before = squared_norm(r);
+    T delta = T(1);
+    for (int halving = 0; halving < 30; ++halving, delta *= T(0.5)) {
+        CoilW<T> trial = W;
+        for (std::size_t a = 0; a < w_columns; ++a)
+            for (std::size_t s = 0; s < coil_count; ++s) {
+                T step = T(0);
+                for (std::size_t i = 0; i < equations; ++i) step += J[i][a * coil_count + s] * y[i];
+                trial[s][a] -= delta * step;
+            }
+        if (squared_norm(eq27_residual<T>(trial)) < before) {
+            W = trial;
+            return true;
+        }
+    }
+    return false;
+}
+
+// Iterates from W (failed coils' rows are zeroed first) until max |r| <= tolerance.
+// Returns the iterations used, or -1 if it did not get there.
+template <typename T = double>
+constexpr int solve_linearization(CoilW<T>& W, fault_mask failed, T tolerance = T(0.5e-10),
+                                  int max_iterations = 50) noexcept {
+    for (std::size_t s = 0; s < coil_count; ++s)
+        if ((failed.bits >> s) & 1u) W[s] = {};
+    for (int it = 0; it <= max_iterations; ++it) {
+        const auto r = eq27_residual<T>(W);
+        T worst = T(0);
+        for (T v : r) worst = magnitude(v) > worst ? magnitude(v) : worst;
+        if (worst <= tolerance) return it;
+        if (it == max_iterations || !newton_step<T>(W, failed)) break;
+    }
+    return -1;
+}
+
+// A solved W as a bank entry of eq 28 at bias c0 (no capacity: that needs the iron model).
+template <typename T = double>
+constexpr Case<T> make_case(const CoilW<T>& W, fault_mask failed, T c0) noexcept {
+    Case<T> c{failed, c0, T(0), {}, {}};
+    for (std::size_t s = 0; s < coil_count; ++s) {
+        c.bias_currents[s] = c0 * W[s][0];
+        for (std::size_t k = 0; k < dof_count; ++k) c.gain[s][k] = W[s][k + 1] / c0;
+    }
+    return c;
+}
+
+// A bank entry's W back (the inverse of make_case): a start for solve_linearization.
+template <typename T = double>
+constexpr CoilW<T> case_w(const Case<T>& c) noexcept {
+    CoilW<T> W{};
+    for (std::size_t s = 0; s < coil_count; ++s) {
+        W[s][0] = c.bias_currents[s] / c.c0;
+        for (std::size_t k = 0; k < dof_count; ++k) W[s][k + 1] = c.gain[s][k] * c.c0;
+    }
+    return W;
+}
+
 }  // namespace ambc::threedof::bias

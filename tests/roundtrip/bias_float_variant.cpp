@@ -23,6 +23,8 @@
             EXPECT_NEAR(static_cast<double>(cf[s]), cd[s], 1e-5 * (1.0 + std::abs(cd[s])));             \
         ambc::ns::bias::CoilCurrents<float> out{};                                                       \
         EXPECT_TRUE(ambc::ns::bias::currents<float>(ambc::ns::bias::cases<float>[0].failed, f, out));    \
+        auto w = ambc::ns::bias::case_w<float>(ambc::ns::bias::cases<float>[0]);                         \
+        EXPECT_GE(ambc::ns::bias::solve_linearization<float>(w, ambc::ns::bias::cases<float>[0].failed, 1e-4f), 0); \
     }
 AMBC_BIAS_FLOAT_TEST(radial8)
 AMBC_BIAS_FLOAT_TEST(radial8_fail8)

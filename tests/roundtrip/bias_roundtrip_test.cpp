@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <random>
 #include <string>
 
@@ -46,6 +47,15 @@ namespace {
         static ambc::ns::PoleVector<double> flux(const ambc::ns::Currents<double>& i) {                          \
             return ambc::ns::flux<double>(i, ambc::ns::nominal_position<double>);                                \
         }                                                                                                        \
+        using CoilW = ambc::ns::bias::CoilW<double>;                                                             \
+        static CoilW case_w(std::size_t k) { return ambc::ns::bias::case_w<double>(ambc::ns::bias::cases<double>[k]); } \
+        static int solve(CoilW& W, std::uint64_t bits) {                                                         \
+            return ambc::ns::bias::solve_linearization<double>(W, ambc::ns::bias::fault_mask{static_cast<decltype(ambc::ns::bias::fault_mask::bits)>(bits)}); \
+        }                                                                                                        \
+        static Out currents_of_w(const CoilW& W, std::uint64_t bits, double c0, const Force& f) {                \
+            const auto c = ambc::ns::bias::make_case<double>(W, ambc::ns::bias::fault_mask{static_cast<decltype(ambc::ns::bias::fault_mask::bits)>(bits)}, c0); \
+            return ambc::ns::bias::currents<double>(c, f);                                                       \
+        }                                                                                                        \
         static void float_instantiation() {                                                                      \
             ambc::ns::Position<float> f{};                                                                       \
             auto a = ambc::ns::bias::currents<float>(f);                                                         \
@@ -60,6 +70,15 @@ AMBC_BIAS_API(radial8_fail678)
 AMBC_BIAS_API(asymmetric6)
 AMBC_BIAS_API(threedof)
 
+// Compiling a spec solves its linearization again: once per spec is enough.
+const ambc::Compilation& compiled(const std::string& spec) {
+    static std::map<std::string, ambc::Compilation> cache;
+    auto it = cache.find(spec);
+    if (it == cache.end())
+        it = cache.emplace(spec, ambc::compile_spec_file(std::string(AMBC_SOURCE_DIR) + "/specs/" + spec + ".yaml")).first;
+    return it->second;
+}
+
 template <typename Api>
 class BiasRoundTrip : public ::testing::Test {};
 using Banks = ::testing::Types<radial8_bias_api, radial8_fail8_bias_api, radial8_fail678_bias_api, asymmetric6_bias_api,
@@ -69,7 +88,7 @@ TYPED_TEST_SUITE(BiasRoundTrip, Banks);
 TYPED_TEST(BiasRoundTrip, ForceOfCurrentsIsTheForceAndFluxStaysBelowSaturation) {
     using Api = TypeParam;
     Api::float_instantiation();
-    const auto c = ambc::compile_spec_file(std::string(AMBC_SOURCE_DIR) + "/specs/" + Api::spec + ".yaml");
+    const auto& c = compiled(Api::spec);
     const auto& a = c.model.actuator;
     const auto& lin = *c.linearization;
     const Eigen::MatrixXd K_plus = c.nominal.K.completeOrthogonalDecomposition().pseudoInverse();
@@ -114,6 +133,44 @@ TYPED_TEST(BiasRoundTrip, ForceOfCurrentsIsTheForceAndFluxStaysBelowSaturation) 
             const double peak = (map.S * b).cwiseAbs().maxCoeff();
             EXPECT_LE(peak, bsat * (1 + 1e-9)) << Api::spec << " case " << k << " at |F| " << size * std::sqrt(norm);
         }
+    }
+}
+
+// The emitted eq 69-73 solver: from a 1 % perturbation of every bank entry it
+// returns to a W that satisfies eq 27, and that W's currents give the force back.
+TYPED_TEST(BiasRoundTrip, EmittedNewtonSolverResolvesEveryCaseFromANearbyStart) {
+    using Api = TypeParam;
+    const auto& c = compiled(Api::spec);
+    const auto& a = c.model.actuator;
+    const Eigen::MatrixXd K_plus = c.nominal.K.completeOrthogonalDecomposition().pseudoInverse();
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (std::size_t k = 0; k < Api::case_count; ++k) {
+        auto W = Api::case_w(k);
+        double scale = 0;
+        for (const auto& row : W)
+            for (double v : row) scale = std::max(scale, std::abs(v));
+        for (auto& row : W)
+            for (double& v : row) v += 0.01 * scale * u(rng);
+        const int iterations = Api::solve(W, Api::mask_of_case(k));
+        ASSERT_GE(iterations, 1) << Api::spec << " case " << k;
+        EXPECT_LE(iterations, 20);
+        const double c0 = std::sqrt(Api::capacity_of_case(k));
+        typename Api::Force F{};
+        for (std::size_t d = 0; d < Api::p; ++d) F[d] = 0.3 * c0 * c0 * u(rng);
+        const auto out = Api::currents_of_w(W, Api::mask_of_case(k), c0, F);
+        Eigen::VectorXd I = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(a.poles.size()));
+        for (std::size_t s = 0; s < Api::coils; ++s) {
+            if ((Api::mask_of_case(k) >> s) & 1u) {
+                EXPECT_EQ(out[s], 0.0);
+            }
+            for (const auto& member : a.coils.sets[s].members) I(member.pole) = member.sign * out[s];
+        }
+        const Eigen::VectorXd i_hat = K_plus * I;
+        std::array<double, Api::m> currents{};
+        for (std::size_t j = 0; j < Api::m; ++j) currents[j] = i_hat(static_cast<Eigen::Index>(j));
+        const auto back = Api::force(currents);
+        for (std::size_t d = 0; d < Api::p; ++d) EXPECT_NEAR(back[d], F[d], 1e-9 * c0 * c0) << Api::spec << " case " << k;
     }
 }
 

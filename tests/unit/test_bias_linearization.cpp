@@ -225,3 +225,42 @@ TEST(BiasFaults, AListedFailureSetThatCannotBeLinearizedIsAnError) {
 }
 
 }  // namespace
+
+namespace {
+
+// `faults: all` on the 8-pole stator: 255 failure sets, 30 classes under its
+// 16 rotations and reflections (plus the base), every emitted W verified.
+TEST(BiasFaults, AllSubsetsOfTheEightPoleStator) {
+    const std::string path = testing::TempDir() + "/radial8_all.yaml";
+    std::ofstream(path) << "name: radial8_all\ndofs: [x, y]\npoles:\n  - ring:\n      count: 8\n"
+                           "      gap: 1e-3 - x*cos(theta) - y*sin(theta)\n      area: 4.91e-4\n      turns: 200\n"
+                           "iron: {saturation: 1.2, back_iron: {area: 4.91e-4}, journal: {area: 4.91e-4}}\nfaults: all\n";
+    const auto c = ambc::compile_spec_file(path);
+    const auto& lin = *c.linearization;
+    ASSERT_EQ(lin.cases.size(), 256u);
+    EXPECT_EQ(lin.symmetry_order, 16);
+    EXPECT_EQ(lin.solved_classes, 30);
+    std::map<std::size_t, int> feasible_by_failures;
+    for (const auto& cs : lin.cases) {
+        if (!cs.feasible) {
+            EXPECT_FALSE(cs.reason.empty());
+            continue;
+        }
+        ++feasible_by_failures[cs.failed_poles.size()];
+        EXPECT_LE(ambc::solve::eq27_residual(force_matrices(c.nominal, cs.K), cs.W), ambc::solve::eq27_tolerance);
+        for (int pole : cs.failed_poles) EXPECT_EQ(cs.K.row(pole).norm(), 0.0);
+        // A single failure loses nothing (eq 49-50): the null space of V absorbs it.
+        if (cs.failed_poles.size() == 1) {
+            EXPECT_GE(*cs.load_capacity, 562.0);
+        }
+    }
+    // Every set of up to 3 failures is linearizable; of 4, only some (§5.1); of 5 or more, none (too few currents).
+    EXPECT_EQ(feasible_by_failures[1], 8);
+    EXPECT_EQ(feasible_by_failures[2], 28);
+    EXPECT_EQ(feasible_by_failures[3], 56);
+    EXPECT_GT(feasible_by_failures[4], 0);
+    EXPECT_LT(feasible_by_failures[4], 70);
+    EXPECT_EQ(feasible_by_failures.count(5), 0u);
+}
+
+}  // namespace
