@@ -60,6 +60,8 @@ json linearization_report(const model::MagneticModel& model, const solve::Linear
         e["bias"] = c.bias;
         e["load_capacity"] = c.load_capacity ? json(*c.load_capacity) : json(nullptr);
         e["multistart_load_capacity"] = c.multistart_capacity ? json(*c.multistart_capacity) : json(nullptr);
+        e["load_capacity_back_iron_unlimited"] =
+            c.capacity_back_iron_unlimited ? json(*c.capacity_back_iron_unlimited) : json(nullptr);
         json limiting;
         limiting["element"] = result.flux_map.labels[c.limiting];
         json dir = json::array();

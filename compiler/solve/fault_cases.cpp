@@ -114,6 +114,10 @@ struct Solver {
             }
         }
         c.residual = eq27_residual(force_matrices(nominal, c.K), c.W);
+        c.capacity_back_iron_unlimited =
+            worst_direction_capacity(result.flux_map_without_back_iron.S * nominal.V * c.K, c.W, result.capacity_dofs,
+                                     result.saturation)
+                .load_capacity;
     }
 
     // Accepts W only if eq 27 holds (polishing with a few eq 72 steps if rounding drifted).
@@ -314,6 +318,7 @@ LinearizationResult solve_linearization(const model::MagneticModel& model, const
     result.all_faults = spec.all_faults;
     if (a.iron.saturation) result.saturation = to_double(*a.iron.saturation);
     result.flux_map = stator_flux_map(a);
+    result.flux_map_without_back_iron = stator_flux_map(a, false, true);
     for (std::size_t k = 0; k < model.dof_count; ++k)
         if (a.dofs[k].kind == ir::DofKind::translation) result.capacity_dofs.push_back(static_cast<int>(k));
     if (result.capacity_dofs.empty())

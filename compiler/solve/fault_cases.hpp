@@ -41,6 +41,9 @@ struct CaseSolution {
     double bias = 0;                // c0 of eq 28 [sqrt(N)]
     std::optional<double> load_capacity;         // worst direction at c0 [N or N*m]
     std::optional<double> multistart_capacity;   // best of the random solutions, before maximisation
+    // The same W if the back iron never saturated (§5.1: "if the back iron is
+    // expanded until the maximum flux density occurs in the legs"), best ζ again.
+    std::optional<double> capacity_back_iron_unlimited;
     std::size_t limiting = 0;                    // element index into the flux map
     Eigen::VectorXd limiting_direction;          // unit force direction over the capacity dofs
     double residual = 0;                         // max |W'X_jW - M_j|
@@ -54,6 +57,7 @@ struct LinearizationResult {
     std::vector<CaseSolution> cases;  // [0] is the base case
     std::vector<int> capacity_dofs;   // the dofs whose unit sphere defines load_capacity
     StatorFluxMap flux_map;
+    StatorFluxMap flux_map_without_back_iron;
     std::optional<double> saturation;
     int symmetry_order = 1;   // pole permutations that leave the model invariant
     int solved_classes = 0;   // cases solved from scratch
