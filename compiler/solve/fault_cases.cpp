@@ -214,7 +214,7 @@ struct Solver {
     // The image of a solved case under a pole permutation, in another case's basis.
     bool solve_by_image(CaseSolution& c, const CaseSolution& from, const std::vector<int>& perm, int from_index) const {
         if (!from.feasible) {
-            c.reason = from.reason;
+            c.reason = "as for its mirror or rotated image, case " + std::to_string(from_index) + ": " + from.reason;
             c.origin = "symmetry image of case " + std::to_string(from_index);
             return true;
         }
