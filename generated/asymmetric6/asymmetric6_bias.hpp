@@ -21,7 +21,7 @@
 //   coil 4 (bit 3): pole +4
 //   coil 5 (bit 4): pole +5
 //   coil 6 (bit 5): pole +6
-// Cases (index: failed poles, c0 [sqrt(N)], load capacity at c0 [N, or N*m]):
+// Cases (index: failed poles, fault mask; c0 and load capacity are in `cases`):
 //   0: failed none  (mask 0)
 #pragma once
 

@@ -23,7 +23,7 @@
 //   coil 6 (bit 5): pole +6
 //   coil 7 (bit 6): pole +7
 //   coil 8 (bit 7): pole +8
-// Cases (index: failed poles, c0 [sqrt(N)], load capacity at c0 [N, or N*m]):
+// Cases (index: failed poles, fault mask; c0 and load capacity are in `cases`):
 //   0: failed 6 7 8  (mask 224)
 #pragma once
 
