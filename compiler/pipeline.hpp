@@ -14,6 +14,7 @@
 #include "model/electrical_model.hpp"
 #include "model/magnetic_model.hpp"
 #include "solve/dynamics.hpp"
+#include "solve/fault_cases.hpp"
 #include "solve/nominal.hpp"
 
 namespace ambc {
@@ -24,6 +25,8 @@ struct Compilation {
     model::MagneticModel model;
     solve::NominalModel nominal;
     std::optional<ElectricalStage> electrical;
+    // Solved when the spec has iron.saturation or asks for a linearization.
+    std::optional<solve::LinearizationResult> linearization;
 };
 
 // The electrical stage of a derived model (nullopt without an amplifier).

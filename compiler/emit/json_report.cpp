@@ -1,6 +1,7 @@
 #include "emit/json_report.hpp"
 
 #include "ambc_version.hpp"
+#include "emit/bias_report.hpp"
 #include "emit/canonical_printer.hpp"
 #include "emit/dynamics_emitter.hpp"
 
@@ -23,7 +24,7 @@ json rows(const Eigen::MatrixXd& m) {
 }  // namespace
 
 json json_report(const model::MagneticModel& model, const solve::NominalModel& nominal,
-                 const solve::ElectricalStage* electrical) {
+                 const solve::LinearizationResult* linearization, const solve::ElectricalStage* electrical) {
     const auto& a = model.actuator;
     json report;
     report["name"] = a.name;
@@ -89,6 +90,7 @@ json json_report(const model::MagneticModel& model, const solve::NominalModel& n
     }
     report["X"] = x;
     report["dX"] = dx;
+    if (linearization) report["linearization"] = linearization_report(model, *linearization);
     if (electrical) add_dynamics_json(report, model, *electrical);
     return report;
 }

@@ -15,6 +15,7 @@
 
 #include "ir/diagnostics.hpp"
 #include "ir/electrical.hpp"
+#include "ir/linearization.hpp"
 
 namespace ambc::ir {
 
@@ -112,6 +113,8 @@ struct Actuator {
     Coils coils;
     Iron iron;
     std::optional<Electrical> electrical;  // amplifier, operating point, eddy currents, plant
+    // Present when the spec has iron.saturation or a `linearization`/`faults` key.
+    std::optional<Linearization> linearization;
 };
 
 }  // namespace ambc::ir
