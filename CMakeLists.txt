@@ -18,6 +18,8 @@ find_package(fmt REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# CVODE integrates the power-optimal continuation (solve/power_optimal.cpp).
+find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
 
 # The runtime: what generated headers include. Header-only on purpose, so a
 # controller build needs nothing but a C++17 compiler and this include path.
@@ -32,12 +34,16 @@ target_compile_features(ambc_runtime INTERFACE cxx_std_17)
 # ambc never looks for files next to itself.
 file(GLOB AMBC_TEMPLATES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/templates/*.mustache)
 set(AMBC_TEMPLATE_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/embedded_templates.cpp)
+# A ';' list would reach the script as one space-joined path once there are two
+# templates: pass it '|'-separated (embed_templates.cmake splits it again).
+string(JOIN "|" AMBC_TEMPLATE_ARGUMENT ${AMBC_TEMPLATES})
 add_custom_command(
   OUTPUT ${AMBC_TEMPLATE_SOURCE}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${AMBC_TEMPLATE_SOURCE} -DTEMPLATES="${AMBC_TEMPLATES}"
+  COMMAND ${CMAKE_COMMAND} -DOUT=${AMBC_TEMPLATE_SOURCE} -DTEMPLATES=${AMBC_TEMPLATE_ARGUMENT}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_templates.cmake
   DEPENDS ${AMBC_TEMPLATES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_templates.cmake
-  COMMENT "Embedding emitter templates")
+  COMMENT "Embedding emitter templates"
+  VERBATIM)
 
 configure_file(compiler/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated_include/ambc_version.hpp @ONLY)
 
@@ -48,7 +54,8 @@ add_library(ambc_compiler STATIC ${AMBC_COMPILER_SOURCES} ${AMBC_TEMPLATE_SOURCE
 target_include_directories(ambc_compiler PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/compiler
   ${CMAKE_CURRENT_BINARY_DIR}/generated_include)
-target_link_libraries(ambc_compiler PUBLIC PkgConfig::GINAC Eigen3::Eigen fmt::fmt yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(ambc_compiler PUBLIC PkgConfig::GINAC Eigen3::Eigen fmt::fmt yaml-cpp nlohmann_json::nlohmann_json
+  SUNDIALS::cvode SUNDIALS::nvecserial)
 # Identical output on every machine: no fused multiply-add contraction.
 target_compile_options(ambc_compiler PUBLIC -Wall -Wextra -ffp-contract=off)
 # GCC 12 reports -Wrestrict on ordinary `"literal" + std::string` (GCC bug 105329).

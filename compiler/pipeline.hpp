@@ -4,18 +4,21 @@
 // be called alone; this file only strings them together for the driver.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "emit/header_emitter.hpp"
 #include "model/magnetic_model.hpp"
 #include "solve/nominal.hpp"
+#include "solve/power_optimal_inverse.hpp"
 
 namespace ambc {
 
 struct Compilation {
     model::MagneticModel model;
     solve::NominalModel nominal;
+    std::optional<solve::PowerOptimalSolution> power_optimal;  // when the spec asks for `inverse: power_optimal`
 };
 
 // Throws SpecError for anything wrong with the spec.

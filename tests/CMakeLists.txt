@@ -10,7 +10,8 @@ target_compile_definitions(ambc_unit_tests PRIVATE
   AMBC_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 gtest_discover_tests(ambc_unit_tests DISCOVERY_TIMEOUT 60)
 
-set(AMBC_SPECS asymmetric6 radial8 radial8_fail8 radial8_fail678 radial8_alive1235 threedof horseshoe1dof quad4 thrust)
+set(AMBC_SPECS asymmetric6 radial8 radial8_fail8 radial8_fail678 radial8_alive1235 threedof horseshoe1dof quad4 thrust
+  radial8_power horseshoe1dof_power)
 
 # Golden files: a fresh `ambc compile` of every spec, run as its own process
 # (twice, so run-to-run nondeterminism shows), must equal generated/ byte for
@@ -40,7 +41,12 @@ set(AMBC_ROUNDTRIP_DIR ${CMAKE_CURRENT_BINARY_DIR}/roundtrip)
 set(AMBC_ROUNDTRIP_HEADERS "")
 foreach(spec ${AMBC_SPECS})
   set(header ${AMBC_ROUNDTRIP_DIR}/${spec}/${spec}.hpp)
-  add_custom_command(OUTPUT ${header}
+  # Specs with `inverse: power_optimal` also write <spec>_power_optimal.hpp.
+  set(extra "")
+  if(spec MATCHES "_power$")
+    set(extra ${AMBC_ROUNDTRIP_DIR}/${spec}/${spec}_power_optimal.hpp)
+  endif()
+  add_custom_command(OUTPUT ${header} ${extra}
     COMMAND $<TARGET_FILE:ambc> compile ${PROJECT_SOURCE_DIR}/specs/${spec}.yaml -o ${AMBC_ROUNDTRIP_DIR} > /dev/null
     DEPENDS ambc ${PROJECT_SOURCE_DIR}/specs/${spec}.yaml
     COMMENT "ambc compile specs/${spec}.yaml (round trip)")
@@ -51,10 +57,12 @@ add_custom_target(roundtrip_headers DEPENDS ${AMBC_ROUNDTRIP_HEADERS})
 # What a controller build demands of a generated header.
 set(AMBC_GENERATED_CODE_FLAGS -Wall -Wextra -Werror -pedantic -Wshadow -Wconversion -Wdouble-promotion)
 
-add_executable(ambc_roundtrip_tests roundtrip/roundtrip_test.cpp roundtrip/float_variant.cpp)
+add_executable(ambc_roundtrip_tests roundtrip/roundtrip_test.cpp roundtrip/float_variant.cpp
+  roundtrip/power_optimal_roundtrip.cpp)
 add_dependencies(ambc_roundtrip_tests roundtrip_headers)
 target_include_directories(ambc_roundtrip_tests PRIVATE ${AMBC_ROUNDTRIP_DIR})
 target_link_libraries(ambc_roundtrip_tests PRIVATE ambc_compiler ambc::runtime GTest::gtest_main)
 target_compile_definitions(ambc_roundtrip_tests PRIVATE AMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-set_source_files_properties(roundtrip/float_variant.cpp PROPERTIES COMPILE_OPTIONS "${AMBC_GENERATED_CODE_FLAGS}")
+set_source_files_properties(roundtrip/float_variant.cpp roundtrip/power_optimal_roundtrip.cpp
+  PROPERTIES COMPILE_OPTIONS "${AMBC_GENERATED_CODE_FLAGS}")
 gtest_discover_tests(ambc_roundtrip_tests DISCOVERY_TIMEOUT 60)

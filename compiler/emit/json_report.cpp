@@ -2,6 +2,7 @@
 
 #include "ambc_version.hpp"
 #include "emit/canonical_printer.hpp"
+#include "emit/power_optimal_json.hpp"
 
 namespace ambc::emit {
 
@@ -87,6 +88,7 @@ json json_report(const model::MagneticModel& model, const solve::NominalModel& n
     }
     report["X"] = x;
     report["dX"] = dx;
+    if (a.power_optimal) report["power_optimal"] = power_optimal_json(model, nominal);
     return report;
 }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "ir/diagnostics.hpp"
+#include "ir/inverse.hpp"
 
 namespace ambc::ir {
 
@@ -110,6 +111,7 @@ struct Actuator {
     std::vector<Circuit> circuits;
     Coils coils;
     Iron iron;
+    std::optional<PowerOptimalInverse> power_optimal;  // the spec's `inverse: {kind: power_optimal}`
 };
 
 }  // namespace ambc::ir

@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
@@ -24,7 +25,8 @@ using GiNaC::ex;
 constexpr long max_ring_count = 1000;
 
 const std::vector<std::string> top_level_keys = {"name",    "title",    "parameters", "dofs", "pole_defaults",
-                                                 "poles",   "circuits", "coils",      "iron"};
+                                                 "poles",   "circuits", "coils",      "iron",
+                                                 "inverse"};
 const std::vector<std::string> pole_keys = {"label", "angle", "gap", "area", "turns", "ring"};
 const std::vector<std::string> pole_default_keys = {"angle", "gap", "area", "turns"};
 const std::vector<std::string> ring_keys = {"count", "first_angle", "gap", "area", "turns"};
@@ -33,6 +35,8 @@ const std::vector<std::string> circuit_keys = {"poles", "back_iron", "journal"};
 const std::vector<std::string> coils_keys = {"sets", "failed", "null_space", "resistance"};
 const std::vector<std::string> iron_keys = {"saturation", "back_iron", "journal"};
 const std::vector<std::string> iron_path_keys = {"area", "length"};
+const std::vector<std::string> inverse_keys = {"kind", "bias", "weights", "force_max", "angles", "magnitudes"};
+const std::vector<std::string> bias_keys = {"scheme", "magnitude"};
 
 bool is_identifier(std::string_view s) {
     if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
@@ -456,6 +460,7 @@ private:
         if (iron) read_iron(*iron);  // before circuits: they inherit its back_iron and journal
         read_circuits(top.find("circuits"), top.find("poles"));
         read_coils(top.find("coils"));
+        if (const Field* f = top.find("inverse")) read_inverse(*f);
         if (dofs) check_dofs_used();
     }
 
@@ -987,6 +992,135 @@ private:
             result.pole_where.push_back(location(element));
         }
         return result;
+    }
+
+    // ---- inverse: the power-optimal look-up table (docs/spec.md) ---------
+
+    std::optional<int> read_count(const Field& field, int low, int high) {
+        const auto value = read_constant(field);
+        if (!value) return std::nullopt;
+        const auto number = real_value(*value);
+        if (!number || *number != std::floor(*number) || *number < low || *number > high) {
+            error(location(field), fmt::format("'{}' must be a whole number from {} to {}", field.key, low, high));
+            return std::nullopt;
+        }
+        return static_cast<int>(*number);
+    }
+
+    void read_inverse(const Field& field) {
+        const auto map = read_map(field);
+        if (!map) return;
+        ir::PowerOptimalInverse inverse;
+        inverse.where = location(field);
+        const Fields fields = read_fields(*map, "inverse", inverse_keys);
+        require(fields, "kind", "inverse", inverse.where);
+        require(fields, "bias", "inverse", inverse.where);
+        require(fields, "force_max", "inverse", inverse.where);
+        bool ok = true;
+        if (const Field* f = fields.find("kind")) {
+            if (const auto kind = read_string(*f); kind && *kind != "power_optimal") {
+                error(location(*f), "expected 'power_optimal' for 'kind', got '" + *kind + "'");
+                ok = false;
+            }
+        } else {
+            ok = false;
+        }
+        if (const Field* f = fields.find("bias")) {
+            inverse.bias_where = location(*f);
+            ok = read_bias(*f, inverse) && ok;
+        } else {
+            ok = false;
+        }
+        if (const Field* f = fields.find("force_max")) {
+            if (const auto value = read_constant(*f)) {
+                inverse.force_max = *value;
+                check_positive(*value, location(*f), "inverse", "force_max", "N");
+            } else {
+                ok = false;
+            }
+        } else {
+            ok = false;
+        }
+        if (const Field* f = fields.find("weights")) ok = read_weights(*f, inverse) && ok;
+        if (const Field* f = fields.find("angles")) {
+            if (const auto n = read_count(*f, 4, 3600)) inverse.angles = *n;
+            else ok = false;
+        }
+        if (const Field* f = fields.find("magnitudes")) {
+            if (const auto n = read_count(*f, 2, 10000)) inverse.magnitudes = *n;
+            else ok = false;
+        }
+        if (ok) actuator_.power_optimal = std::move(inverse);
+    }
+
+    bool read_bias(const Field& field, ir::PowerOptimalInverse& inverse) {
+        if (field.value.IsSequence()) {
+            inverse.scheme = ir::BiasScheme::explicit_vector;
+            for (const auto& entry : field.value) {
+                if (!entry.IsScalar()) {
+                    error(location(entry), "expected a current for 'bias', got " + kind_of(entry));
+                    return false;
+                }
+                const auto value = evaluate(expression_text_of(entry), constant_scope_);
+                if (!value) return false;
+                if (!real_value(*value)) {
+                    error(location(entry), "bias current is not a real number");
+                    return false;
+                }
+                inverse.bias.push_back(*value);
+            }
+            return true;
+        }
+        const auto map = read_map(field);
+        if (!map) return false;
+        const Fields fields = read_fields(*map, "bias", bias_keys);
+        require(fields, "scheme", "bias", location(field));
+        const Field* scheme = fields.find("scheme");
+        if (scheme == nullptr) return false;
+        const auto name = read_string(*scheme);
+        if (!name) return false;
+        if (*name == "NSNS") inverse.scheme = ir::BiasScheme::nsns;
+        else if (*name == "NNSS") inverse.scheme = ir::BiasScheme::nnss;
+        else if (*name == "linearization") {
+            error(location(*scheme),
+                  "bias scheme 'linearization' is not available yet (it needs the bias linearization solver): give the "
+                  "bias as a list of currents, NSNS or NNSS");
+            return false;
+        } else {
+            error(location(*scheme), "expected 'NSNS', 'NNSS' or 'linearization' for 'scheme', got '" + *name + "'");
+            return false;
+        }
+        require(fields, "magnitude", "bias", location(field));
+        const Field* magnitude = fields.find("magnitude");
+        if (magnitude == nullptr) return false;
+        const auto value = read_constant(*magnitude);
+        if (!value) return false;
+        check_positive(*value, location(*magnitude), "bias", "magnitude", "A");
+        inverse.bias_magnitude = *value;
+        return true;
+    }
+
+    bool read_weights(const Field& field, ir::PowerOptimalInverse& inverse) {
+        const auto rows = read_list(field);
+        if (!rows) return false;
+        for (const auto& row : *rows) {
+            if (!row.IsSequence()) {
+                error(location(row), "expected a list (one row of Q) in 'weights', got " + kind_of(row));
+                return false;
+            }
+            std::vector<ex> values;
+            for (const auto& entry : row) {
+                if (!entry.IsScalar()) {
+                    error(location(entry), "expected a number in 'weights', got " + kind_of(entry));
+                    return false;
+                }
+                const auto value = evaluate(expression_text_of(entry), constant_scope_);
+                if (!value) return false;
+                values.push_back(*value);
+            }
+            inverse.weights.push_back(std::move(values));
+        }
+        return true;
     }
 
     void read_coils(const Field* field) {

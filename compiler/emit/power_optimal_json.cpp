@@ -1,0 +1,86 @@
+#include "emit/power_optimal_json.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "solve/power_optimal_inverse.hpp"
+
+namespace ambc::emit {
+
+namespace {
+
+using json = nlohmann::ordered_json;
+
+json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+json vector_json(const Eigen::VectorXd& v) {
+    json out = json::array();
+    for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v(i));
+    return out;
+}
+
+}  // namespace
+
+json power_optimal_json(const model::MagneticModel& model, const solve::NominalModel& nominal) {
+    if (!model.actuator.power_optimal) return nullptr;
+    const auto solution = solve::solve_power_optimal(model, nominal);
+    const auto& spec = *model.actuator.power_optimal;
+    json out;
+    out["variables"] = "coil-set currents i [A], one per alive coil set (pole currents for independent coils)";
+    out["bias"] = vector_json(solution.problem.bias);
+    out["weights"] = spec.weights.empty() ? json("identity") : json("spec");
+    out["force_max"] = solution.table.force_max;
+    out["table"] = {{"layout", solution.table.dof_count == 2 ? "polar" : "line"},
+                    {"angles", solution.table.angles},
+                    {"magnitudes", solution.table.magnitudes},
+                    {"values", solution.table.values.size()},
+                    {"max_kkt_residual", solution.table.max_residual}};
+    if (solution.paper)
+        out["bias_linearization"] = {{"source", "power paper eq 28 (opposed horseshoes, flux half-way to saturation)"},
+                                     {"current_scale_A", solution.paper->current_scale},
+                                     {"force_scale_N", solution.paper->force_scale},
+                                     {"frame_angle_deg", solution.paper->frame_angle * 180.0 / 3.14159265358979323846}};
+    else
+        out["bias_linearization"] = nullptr;
+
+    json power = json::array();
+    for (const auto& level : solution.power) {
+        json row;
+        row["force"] = level.force;
+        row["cost_A2"] = {{"min", level.cost_min}, {"max", level.cost_max}};
+        row["watts"] = level.watts_min ? json{{"min", *level.watts_min}, {"max", *level.watts_max}} : json(nullptr);
+        if (solution.paper) {
+            row["bias_linearization_cost_A2"] = {{"min", *level.linearization_cost_min}, {"max", *level.linearization_cost_max}};
+            row["bias_linearization_watts"] = level.linearization_watts_min
+                                                  ? json{{"min", *level.linearization_watts_min}, {"max", *level.linearization_watts_max}}
+                                                  : json(nullptr);
+        }
+        power.push_back(row);
+    }
+    out["power"] = power;
+
+    if (!solution.saturation.empty()) {
+        json directions = json::array();
+        double optimal_capacity = std::numeric_limits<double>::infinity();
+        bool optimal_within = true;
+        for (const auto& sat : solution.saturation) {
+            directions.push_back({{"angle_deg", sat.angle * 180.0 / 3.14159265358979323846},
+                                  {"power_optimal", optional_number(sat.power_optimal)},
+                                  {"power_optimal_limit", sat.power_optimal ? json(sat.power_optimal_limit) : json(nullptr)},
+                                  {"bias_linearization", optional_number(sat.bias_linearization)}});
+            if (sat.power_optimal) optimal_capacity = std::min(optimal_capacity, *sat.power_optimal);
+            else optimal_within = false;
+        }
+        out["saturation"] = {
+            {"note", "force magnitude at which any pole, back-iron or journal flux first reaches B_sat, per table direction"},
+            {"power_optimal_capacity", std::isfinite(optimal_capacity) ? json(optimal_capacity) : json(nullptr)},
+            {"power_optimal_saturates_within_force_max", optimal_within},
+            {"bias_linearization_capacity", optional_number(solution.linearization_capacity)},
+            {"directions", directions}};
+    } else {
+        out["saturation"] = nullptr;
+    }
+    return out;
+}
+
+}  // namespace ambc::emit

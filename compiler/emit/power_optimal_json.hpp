@@ -1,0 +1,15 @@
+// The report's `power_optimal` key: power against force (power paper Figure 5)
+// beside the bias linearization of eq 28, and saturation limits per direction.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "model/magnetic_model.hpp"
+#include "solve/nominal.hpp"
+
+namespace ambc::emit {
+
+// Null when the spec asks for no power-optimal inverse.
+nlohmann::ordered_json power_optimal_json(const model::MagneticModel& model, const solve::NominalModel& nominal);
+
+}  // namespace ambc::emit

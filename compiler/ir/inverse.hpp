@@ -1,0 +1,43 @@
+// What the spec's `inverse:` section asks for: the power-optimal inverse of
+// Meeker & Maslen, "Power optimal solution of the magnetic inverse problem for
+// heteropolar magnetic bearings": min (i − i_o)'Q(i − i_o) subject to
+// i'X_j i = f_j (eq 9), tabulated over a force range.
+//
+// The optimisation variables are the coil-set currents: one per series set
+// that is alive (ir::Coils::sets minus failed ones), the currents the
+// amplifiers drive. For independent coils these are the pole currents, the
+// paper's i; for the one-dof horseshoes they are the two horseshoe currents
+// of eq 18. Q and i_o are given in that space because that is where resistive
+// power lives.
+#pragma once
+
+#include <ginac/ginac.h>
+
+#include <optional>
+#include <vector>
+
+#include "ir/diagnostics.hpp"
+
+namespace ambc::ir {
+
+enum class BiasScheme {
+    explicit_vector,  // one current per coil set, as written
+    nsns,             // poles alternately north and south, magnitude each (paper §5)
+    nnss,             // pairs of poles alternately north and south
+    linearization,    // the bias column of the bias linearization (issue 3): not available yet
+};
+
+struct PowerOptimalInverse {
+    BiasScheme scheme = BiasScheme::nsns;
+    std::vector<GiNaC::ex> bias;              // [A], one per coil set (explicit_vector only)
+    std::optional<GiNaC::ex> bias_magnitude;  // [A], every entry's magnitude (nsns, nnss)
+    // Q: empty means identity; otherwise set_count × set_count, symmetric positive definite.
+    std::vector<std::vector<GiNaC::ex>> weights;
+    GiNaC::ex force_max;      // [N] (N·m for a rotation dof): table radius
+    int angles = 24;          // table directions (two-dof actuators)
+    int magnitudes = 10;      // table nodes from 0 to force_max along each direction
+    SourceLocation where;
+    SourceLocation bias_where;
+};
+
+}  // namespace ambc::ir

@@ -1,0 +1,23 @@
+// An independent check of the power-optimal table: a direct constrained
+// minimisation at one force, sharing no code with the continuation. Augmented
+// Lagrangian (method of multipliers) on the scaled problem, inner
+// minimisation by Newton with a positive-definite shift and backtracking,
+// started from the bias i_o, never from a table point.
+#pragma once
+
+#include <Eigen/Dense>
+
+#include "solve/power_optimal.hpp"
+
+namespace ambc::solve {
+
+struct DirectResult {
+    Eigen::VectorXd currents;
+    double constraint_error = 0;  // max |i'Y_j i − f_j| / force scale
+    int outer_iterations = 0;
+};
+
+// Throws PowerOptimalError when it does not converge.
+DirectResult direct_minimise(const PowerOptimalProblem& problem, const Eigen::VectorXd& force);
+
+}  // namespace ambc::solve

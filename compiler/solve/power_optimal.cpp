@@ -1,0 +1,332 @@
+#include "solve/power_optimal.hpp"
+
+#include <cvode/cvode.h>
+#include <fmt/format.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include <cmath>
+#include <memory>
+
+namespace ambc::solve {
+
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+double y_norm(const PowerOptimalProblem& p) {
+    double n = 0;
+    for (const auto& y : p.Y) n = std::max(n, y.lpNorm<Eigen::Infinity>());
+    return n;
+}
+
+double current_scale(const PowerOptimalProblem& p, const VectorXd& currents) {
+    return std::max(currents.lpNorm<Eigen::Infinity>(), p.bias.lpNorm<Eigen::Infinity>());
+}
+
+VectorXd residual(const PowerOptimalProblem& p, const VectorXd& force, const VectorXd& i, const VectorXd& lambda) {
+    const Eigen::Index s = p.set_count(), k = p.dof_count();
+    VectorXd r(s + k);
+    VectorXd stationarity = p.Q * (i - p.bias);
+    for (Eigen::Index j = 0; j < k; ++j) {
+        const auto& y = p.Y[static_cast<std::size_t>(j)];
+        stationarity += lambda(j) * (y * i);
+        r(s + j) = i.dot(y * i) - force(j);
+    }
+    r.head(s) = stationarity;
+    return r;
+}
+
+// Row and column equilibration before judging singularity: J mixes amperes,
+// newtons and multipliers, so its raw condition number says little.
+double equilibrated_rcond(const MatrixXd& j) {
+    MatrixXd m = j;
+    for (Eigen::Index r = 0; r < m.rows(); ++r) {
+        const double scale = m.row(r).lpNorm<Eigen::Infinity>();
+        if (scale == 0) return 0;
+        m.row(r) /= scale;
+    }
+    for (Eigen::Index c = 0; c < m.cols(); ++c) {
+        const double scale = m.col(c).lpNorm<Eigen::Infinity>();
+        if (scale == 0) return 0;
+        m.col(c) /= scale;
+    }
+    return Eigen::PartialPivLU<MatrixXd>(m).rcond();
+}
+
+// Below this the KKT matrix is singular for every practical purpose: the
+// continuation's slope dz/ds would carry no correct digit.
+constexpr double fold_rcond = 1e-11;
+
+struct RayContext {
+    const PowerOptimalProblem* problem = nullptr;
+    VectorXd direction;
+    bool singular = false;
+};
+
+int continuation_rhs(realtype, N_Vector y, N_Vector ydot, void* user) {
+    auto* ctx = static_cast<RayContext*>(user);
+    const auto& p = *ctx->problem;
+    const Eigen::Index s = p.set_count(), k = p.dof_count();
+    const Eigen::Map<const VectorXd> z(N_VGetArrayPointer(y), s + k);
+    const MatrixXd j = kkt_matrix(p, z.head(s), z.tail(k));
+    if (equilibrated_rcond(j) < fold_rcond) {
+        ctx->singular = true;
+        return -1;  // unrecoverable: CVODE stops and the caller reports the fold
+    }
+    VectorXd rhs = VectorXd::Zero(s + k);
+    rhs.tail(k) = ctx->direction;
+    Eigen::Map<VectorXd>(N_VGetArrayPointer(ydot), s + k) = j.partialPivLu().solve(rhs);
+    return 0;
+}
+
+struct CvodeDeleter {
+    void operator()(void* mem) const { CVodeFree(&mem); }
+};
+struct ContextDeleter {
+    void operator()(SUNContext ctx) const { SUNContext_Free(&ctx); }
+};
+struct VectorDeleter {
+    void operator()(N_Vector v) const { N_VDestroy(v); }
+};
+struct SolverDeleter {
+    void operator()(SUNNonlinearSolver s) const { SUNNonlinSolFree(s); }
+};
+
+std::string direction_text(const PowerOptimalProblem& p, const VectorXd& direction) {
+    std::string s = "(";
+    for (Eigen::Index j = 0; j < direction.size(); ++j) {
+        s += (j ? ", " : "");
+        const auto& name = static_cast<std::size_t>(j) < p.force_names.size() ? p.force_names[static_cast<std::size_t>(j)]
+                                                                              : "f" + std::to_string(j + 1);
+        s += fmt::format("{} {:.4g}", name, direction(j));
+    }
+    return s + ")";
+}
+
+}  // namespace
+
+void check_bias(const PowerOptimalProblem& p) {
+    const Eigen::Index s = p.set_count(), k = p.dof_count();
+    if (p.Q.rows() != s || p.Q.cols() != s) throw PowerOptimalError("the weighting Q must be square, one row per coil set");
+    if ((p.Q - p.Q.transpose()).lpNorm<Eigen::Infinity>() > 1e-12 * p.Q.lpNorm<Eigen::Infinity>())
+        throw PowerOptimalError("the weighting Q must be symmetric");
+    Eigen::LLT<MatrixXd> llt(p.Q);
+    if (llt.info() != Eigen::Success) throw PowerOptimalError("the weighting Q must be positive definite");
+    if (k > s) throw PowerOptimalError(fmt::format("{} forces cannot be set independently by {} coil currents", k, s));
+
+    const double scale = y_norm(p) * p.bias.squaredNorm();
+    if (scale == 0) throw PowerOptimalError("the bias i_o is zero: every force change about f = 0 would be slew-rate limited (power paper eq 8)");
+    MatrixXd h(k, s);
+    for (Eigen::Index j = 0; j < k; ++j) {
+        const auto& y = p.Y[static_cast<std::size_t>(j)];
+        const double f0 = p.bias.dot(y * p.bias);
+        if (std::abs(f0) > 1e-10 * scale)
+            throw PowerOptimalError(fmt::format(
+                "the bias i_o produces a force {:.6g} along {} at zero requested force (i_o'X i_o must be 0, power paper "
+                "eq 10): this bias cannot avoid slew-rate limiting",
+                f0, static_cast<std::size_t>(j) < p.force_names.size() ? p.force_names[static_cast<std::size_t>(j)] : "?"));
+        h.row(j) = (y * p.bias).transpose();
+    }
+    Eigen::JacobiSVD<MatrixXd> svd(h);
+    const auto& sigma = svd.singularValues();
+    if (sigma(k - 1) <= 1e-9 * y_norm(p) * p.bias.norm())
+        throw PowerOptimalError(fmt::format(
+            "H[i_o] has rank below {} (power paper eq 11): some force direction cannot be changed at f = 0 with finite "
+            "di/dt, so this bias cannot avoid slew-rate limiting",
+            k));
+}
+
+double relative_residual(const PowerOptimalProblem& p, const VectorXd& force, const VectorXd& currents,
+                         const VectorXd& multipliers) {
+    const Eigen::Index s = p.set_count(), k = p.dof_count();
+    const VectorXd r = residual(p, force, currents, multipliers);
+    const double c = current_scale(p, currents);
+    const double stationarity = r.head(s).lpNorm<Eigen::Infinity>() / (p.Q.lpNorm<Eigen::Infinity>() * c);
+    const double forces = r.tail(k).lpNorm<Eigen::Infinity>() / std::max(force.lpNorm<Eigen::Infinity>(), y_norm(p) * c * c);
+    return std::max(stationarity, forces);
+}
+
+MatrixXd kkt_matrix(const PowerOptimalProblem& p, const VectorXd& i, const VectorXd& lambda) {
+    const Eigen::Index s = p.set_count(), k = p.dof_count();
+    MatrixXd j = MatrixXd::Zero(s + k, s + k);
+    j.topLeftCorner(s, s) = p.Q;
+    for (Eigen::Index d = 0; d < k; ++d) {
+        const auto& y = p.Y[static_cast<std::size_t>(d)];
+        j.topLeftCorner(s, s) += lambda(d) * y;
+        const VectorXd yi = y * i;
+        j.block(0, s + d, s, 1) = yi;
+        j.block(s + d, 0, 1, s) = 2 * yi.transpose();
+    }
+    return j;
+}
+
+OptimalPoint newton_correct(const PowerOptimalProblem& p, const VectorXd& force, const VectorXd& currents,
+                            const VectorXd& multipliers) {
+    const Eigen::Index s = p.set_count(), k = p.dof_count();
+    VectorXd z(s + k);
+    z << currents, multipliers;
+    double best = relative_residual(p, force, currents, multipliers);
+    for (int iteration = 0; iteration < 60 && best > 1e-14; ++iteration) {
+        const MatrixXd j = kkt_matrix(p, z.head(s), z.tail(k));
+        if (equilibrated_rcond(j) < fold_rcond)
+            throw PowerOptimalError("the KKT matrix of eq 15 is singular at the requested force " + direction_text(p, force));
+        const VectorXd step = j.partialPivLu().solve(residual(p, force, z.head(s), z.tail(k)));
+        const VectorXd next = z - step;
+        const double r = relative_residual(p, force, next.head(s), next.tail(k));
+        // Quadratic convergence ends in round-off; stop when a step no longer helps.
+        if (!(r < best) && best < 1e-12) break;
+        z = next;
+        best = r;
+    }
+    if (!(best <= 1e-12))
+        throw PowerOptimalError(fmt::format("Newton on the optimality conditions (eq 14) did not converge at force {} "
+                                            "(relative residual {:.3g})",
+                                            direction_text(p, force), best));
+    return {force, z.head(s), z.tail(k), best};
+}
+
+VectorXd sensitivity(const PowerOptimalProblem& p, const OptimalPoint& at, const VectorXd& df) {
+    const Eigen::Index s = p.set_count(), k = p.dof_count();
+    VectorXd rhs = VectorXd::Zero(s + k);
+    rhs.tail(k) = df;
+    return kkt_matrix(p, at.currents, at.multipliers).partialPivLu().solve(rhs);
+}
+
+VectorXd second_sensitivity(const PowerOptimalProblem& p, const OptimalPoint& at, const VectorXd& za,
+                            const VectorXd& zb, const VectorXd& db_rhs) {
+    // d/db [J(z) z_a] = J z_ab + J'(z)[z_b] z_a = d(0, a)/db.
+    const Eigen::Index s = p.set_count(), k = p.dof_count();
+    VectorXd coupling = VectorXd::Zero(s + k);
+    for (Eigen::Index d = 0; d < k; ++d) {
+        const auto& y = p.Y[static_cast<std::size_t>(d)];
+        // top-left block Σ λ_d Y_d varies with λ_b; columns Y_d i vary with i_b; rows 2 i'Y_d too.
+        coupling.head(s) += zb(s + d) * (y * za.head(s)) + za(s + d) * (y * zb.head(s));
+        coupling(s + d) = 2 * zb.head(s).dot(y * za.head(s));
+    }
+    VectorXd rhs = db_rhs - coupling;
+    return kkt_matrix(p, at.currents, at.multipliers).partialPivLu().solve(rhs);
+}
+
+namespace {
+
+RayNodes integrate(const PowerOptimalProblem& p, const VectorXd& start_force, const VectorXd& start_currents,
+                   const VectorXd& start_multipliers, const VectorXd& direction, const std::vector<double>& magnitudes);
+
+}  // namespace
+
+RayNodes trace_ray(const PowerOptimalProblem& p, const VectorXd& direction, const std::vector<double>& magnitudes) {
+    return integrate(p, VectorXd::Zero(p.dof_count()), p.bias, VectorXd::Zero(p.dof_count()), direction, magnitudes);
+}
+
+OptimalPoint continue_along(const PowerOptimalProblem& p, const OptimalPoint& from, const VectorXd& to) {
+    const VectorXd step = to - from.force;
+    const double length = step.norm();
+    if (length == 0) return from;
+    const RayNodes nodes = integrate(p, from.force, from.currents, from.multipliers, step / length, {length});
+    if (nodes.fold) throw PowerOptimalError("the continuation path meets a singular KKT matrix");
+    return nodes.nodes.back();
+}
+
+namespace {
+
+RayNodes integrate(const PowerOptimalProblem& p, const VectorXd& start_force, const VectorXd& start_currents,
+                   const VectorXd& start_multipliers, const VectorXd& direction, const std::vector<double>& magnitudes) {
+    const Eigen::Index s = p.set_count(), k = p.dof_count();
+    const Eigen::Index n = s + k;
+    RayNodes out;
+
+    RayContext ctx;
+    ctx.problem = &p;
+    ctx.direction = direction;
+
+    SUNContext raw_context = nullptr;
+    if (SUNContext_Create(nullptr, &raw_context) != 0) throw PowerOptimalError("SUNDIALS: cannot create a context");
+    std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextDeleter> context(raw_context);
+    std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter> y(N_VNew_Serial(n, raw_context));
+    std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter> tolerances(N_VNew_Serial(n, raw_context));
+    Eigen::Map<VectorXd> state(N_VGetArrayPointer(y.get()), n);
+    state << start_currents, start_multipliers;
+
+    const double c0 = p.bias.lpNorm<Eigen::Infinity>();
+    const double lambda0 = p.Q.lpNorm<Eigen::Infinity>() / y_norm(p);
+    Eigen::Map<VectorXd> atol(N_VGetArrayPointer(tolerances.get()), n);
+    atol.head(s).setConstant(1e-12 * c0);
+    atol.tail(k).setConstant(1e-12 * lambda0);
+
+    std::unique_ptr<void, CvodeDeleter> cvode(CVodeCreate(CV_ADAMS, raw_context));
+    if (!cvode || CVodeInit(cvode.get(), continuation_rhs, 0.0, y.get()) != CV_SUCCESS ||
+        CVodeSVtolerances(cvode.get(), 1e-10, tolerances.get()) != CV_SUCCESS ||
+        CVodeSetUserData(cvode.get(), &ctx) != CV_SUCCESS || CVodeSetMaxNumSteps(cvode.get(), 100000) != CV_SUCCESS)
+        throw PowerOptimalError("SUNDIALS: cannot set up CVODE");
+    // A non-stiff ODE whose right-hand side is already a linear solve:
+    // fixed-point iteration needs no Jacobian of it.
+    std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, SolverDeleter> nls(
+        SUNNonlinSol_FixedPoint(y.get(), 0, raw_context));
+    if (!nls || CVodeSetNonlinearSolver(cvode.get(), nls.get()) != CV_SUCCESS)
+        throw PowerOptimalError("SUNDIALS: cannot attach the fixed-point solver");
+
+    const double det_sign0 =
+        kkt_matrix(p, start_currents, start_multipliers).partialPivLu().determinant() > 0 ? 1.0 : -1.0;
+    realtype t = 0;
+    for (double target : magnitudes) {
+        if (target > t) {
+            CVodeSetStopTime(cvode.get(), target);
+            const int flag = CVode(cvode.get(), target, y.get(), &t, CV_NORMAL);
+            if (flag < 0) {
+                realtype reached = t;
+                CVodeGetCurrentTime(cvode.get(), &reached);
+                out.fold = Fold{reached, direction};
+                return out;
+            }
+        }
+        OptimalPoint point = newton_correct(p, start_force + target * direction, state.head(s), state.tail(k));
+        // A fold stepped over between nodes shows as a change of sign of det J.
+        const double det = kkt_matrix(p, point.currents, point.multipliers).partialPivLu().determinant();
+        if ((det > 0 ? 1.0 : -1.0) != det_sign0) {
+            out.fold = Fold{target, direction};
+            return out;
+        }
+        out.nodes.push_back(std::move(point));
+    }
+    return out;
+}
+
+}  // namespace
+
+std::optional<SaturationPoint> saturation_along(const PowerOptimalProblem& p, const FluxMap& flux,
+                                                const VectorXd& direction, const RayNodes& ray,
+                                                const std::vector<double>& magnitudes) {
+    const auto peak = [&](const VectorXd& currents, Eigen::Index* row) {
+        return (flux.per_current * currents).cwiseAbs().maxCoeff(row);
+    };
+    for (std::size_t m = 1; m < ray.nodes.size(); ++m) {
+        Eigen::Index row = 0;
+        if (peak(ray.nodes[m].currents, &row) < flux.saturation) continue;
+        // Bisection on |f| between the last node below B_sat and this one.
+        double lo = magnitudes[m - 1], hi = magnitudes[m];
+        OptimalPoint below = ray.nodes[m - 1];
+        for (int it = 0; it < 60 && hi - lo > 1e-12 * magnitudes.back(); ++it) {
+            const double mid = 0.5 * (lo + hi);
+            const VectorXd dz = sensitivity(p, below, direction);
+            const Eigen::Index s = p.set_count();
+            const double ds = mid - lo;
+            OptimalPoint at = newton_correct(p, mid * direction, below.currents + ds * dz.head(s),
+                                             below.multipliers + ds * dz.tail(p.dof_count()));
+            Eigen::Index at_row = 0;
+            if (peak(at.currents, &at_row) >= flux.saturation) {
+                hi = mid;
+                row = at_row;
+            } else {
+                lo = mid;
+                below = at;
+            }
+        }
+        return SaturationPoint{hi, flux.names[static_cast<std::size_t>(row)]};
+    }
+    return std::nullopt;
+}
+
+}  // namespace ambc::solve

@@ -1,0 +1,120 @@
+// The power-optimal inverse (Meeker & Maslen, power paper §3): for each force
+// f the coil-set currents i minimising (i − i_o)'Q(i − i_o) subject to
+// i'Y_j i = f_j, j = 1..k, traced by continuation from f = 0 (i = i_o, λ = 0).
+//
+// Optimality (eq 14, with H'λ as meant):
+//   r(i, λ) = [ Q(i − i_o) + Σ_j λ_j Y_j i ;  i'Y_j i − f_j ] = 0
+// and its Jacobian, the KKT matrix of eq 15 (rows of the constraint block
+// carry the factor 2 of d(i'Yi) = 2 i'Y di):
+//   J = [ Q + Σ λ_j Y_j   Y_1 i … Y_k i ;  2 i'Y_1 … 2 i'Y_k   0 ].
+// Along a ray f = s·u the continuation ODE is J dz/ds = (0, u). CVODE
+// integrates it; at every table node Newton on r = 0 removes the integrator's
+// drift, so each stored point is a KKT point to round-off, not to rtol.
+//
+// Units are the model's: amperes, newtons (N·m for rotations), Y_j in N/A².
+#pragma once
+
+#include <Eigen/Dense>
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ambc::solve {
+
+// A bias that cannot avoid slew-rate limiting (eq 10-11), a fold, a failed
+// solve: what the user reads, with the force where it happened.
+class PowerOptimalError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct PowerOptimalProblem {
+    std::vector<Eigen::MatrixXd> Y;  // k symmetric matrices, s × s: F_j = i'Y_j i
+    Eigen::MatrixXd Q;               // s × s, symmetric positive definite
+    Eigen::VectorXd bias;            // i_o, s
+    std::vector<std::string> force_names;  // for messages: one per dof
+
+    [[nodiscard]] Eigen::Index set_count() const { return bias.size(); }
+    [[nodiscard]] Eigen::Index dof_count() const { return static_cast<Eigen::Index>(Y.size()); }
+};
+
+// Throws PowerOptimalError unless i_o'Y_j i_o = 0 for all j (eq 10) and
+// H[i_o] = [i_o'Y_1; …; i_o'Y_k] has rank k (eq 11), both judged relative to
+// the size of Y and i_o. Also checks Q.
+void check_bias(const PowerOptimalProblem& problem);
+
+struct OptimalPoint {
+    Eigen::VectorXd force;        // k
+    Eigen::VectorXd currents;     // i, s
+    Eigen::VectorXd multipliers;  // λ, k
+    double residual = 0;          // max |r| after Newton, relative (see relative_residual)
+};
+
+// Residual of (14) scaled to be dimensionless: the stationarity rows by
+// ‖Q‖·max(‖i‖, ‖i_o‖), the force rows by max(‖f‖, ‖Y‖·‖i_o‖²).
+double relative_residual(const PowerOptimalProblem& problem, const Eigen::VectorXd& force,
+                         const Eigen::VectorXd& currents, const Eigen::VectorXd& multipliers);
+
+// The KKT matrix J of eq 15 at (i, λ).
+Eigen::MatrixXd kkt_matrix(const PowerOptimalProblem& problem, const Eigen::VectorXd& currents,
+                           const Eigen::VectorXd& multipliers);
+
+// Newton on (14) at force f from (i, λ). Throws PowerOptimalError when it does
+// not reach a relative residual of 1e-12 (a singular KKT matrix included).
+OptimalPoint newton_correct(const PowerOptimalProblem& problem, const Eigen::VectorXd& force,
+                            const Eigen::VectorXd& currents, const Eigen::VectorXd& multipliers);
+
+// Derivatives of the optimal point with respect to the force: solves
+// J dz = (0, df). Returns (di, dλ) stacked.
+Eigen::VectorXd sensitivity(const PowerOptimalProblem& problem, const OptimalPoint& at, const Eigen::VectorXd& df);
+
+// Second derivative along two force directions a and b: d²z/(da db) from the
+// derivative of J·z_a = (0, a) along b (J's entries are linear in z).
+Eigen::VectorXd second_sensitivity(const PowerOptimalProblem& problem, const OptimalPoint& at,
+                                   const Eigen::VectorXd& za, const Eigen::VectorXd& zb, const Eigen::VectorXd& db_rhs);
+
+// Where the continuation could not go on: the KKT matrix turned singular.
+struct Fold {
+    double magnitude = 0;  // |f| along the ray where J became singular
+    Eigen::VectorXd direction;
+};
+
+struct RayNodes {
+    std::vector<OptimalPoint> nodes;  // at the requested magnitudes, Newton-corrected
+    std::optional<Fold> fold;         // set when the ray stopped early: nodes holds those before it
+};
+
+// Integrates eq 15 along f = s·direction from s = 0 with CVODE (Adams,
+// rtol 1e-10) and corrects each node at s = magnitudes[m] (ascending, ≥ 0)
+// with Newton.
+RayNodes trace_ray(const PowerOptimalProblem& problem, const Eigen::VectorXd& direction,
+                   const std::vector<double>& magnitudes);
+
+// Continues an optimal point along the straight force path from `from.force`
+// to `to` with the same ODE (no Newton on the way; Newton at the end). Used to
+// check path independence (Bryson and Ho): any path from f = 0 gives the same
+// currents as the ray.
+OptimalPoint continue_along(const PowerOptimalProblem& problem, const OptimalPoint& from, const Eigen::VectorXd& to);
+
+// Physical flux densities along a table: B = flux_map · i for the poles, and
+// iron segments (back iron and journal) as flux_map rows too [T per A].
+struct FluxMap {
+    Eigen::MatrixXd per_current;     // rows: poles first, then iron segments; columns: sets
+    std::vector<std::string> names;  // "pole 3", "back iron 2-3", ...
+    double saturation = 0;           // B_sat [T]
+};
+
+// The smallest |f| along `direction` at which any row of the flux map reaches
+// B_sat, found between table nodes by bisection with Newton-corrected points;
+// nullopt when nothing saturates up to the last node. `which` names the row.
+struct SaturationPoint {
+    double magnitude = 0;
+    std::string which;
+};
+std::optional<SaturationPoint> saturation_along(const PowerOptimalProblem& problem, const FluxMap& flux,
+                                                const Eigen::VectorXd& direction, const RayNodes& ray,
+                                                const std::vector<double>& magnitudes);
+
+}  // namespace ambc::solve

@@ -1,0 +1,457 @@
+#include "solve/power_optimal_inverse.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace ambc::solve {
+
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+constexpr double two_pi = 2 * std::numbers::pi;
+
+double mu0() { return 4e-7 * std::numbers::pi; }
+
+// Hermite basis on [0, 1]: value at 0, slope at 0, value at 1, slope at 1.
+struct Hermite {
+    double h00, h10, h01, h11;
+    explicit Hermite(double t) {
+        const double t2 = t * t, t3 = t2 * t;
+        h00 = 2 * t3 - 3 * t2 + 1;
+        h10 = t3 - 2 * t2 + t;
+        h01 = -2 * t3 + 3 * t2;
+        h11 = t3 - t2;
+    }
+};
+
+const ir::PowerOptimalInverse& spec_of(const model::MagneticModel& model) { return *model.actuator.power_optimal; }
+
+int pole_pattern(ir::BiasScheme scheme, int pole) {
+    if (scheme == ir::BiasScheme::nsns) return pole % 2 == 0 ? 1 : -1;
+    return (pole / 2) % 2 == 0 ? 1 : -1;  // NNSS: {1, 1, −1, −1, …}
+}
+
+VectorXd scheme_bias(const model::MagneticModel& model) {
+    const auto& spec = spec_of(model);
+    const auto& sets = model.actuator.coils.sets;
+    const auto& alive = model.coils.alive_sets;
+    VectorXd bias(static_cast<Eigen::Index>(alive.size()));
+    const char* scheme = spec.scheme == ir::BiasScheme::nsns ? "NSNS" : "NNSS";
+    const double magnitude = to_double(*spec.bias_magnitude);
+    const auto n = static_cast<int>(model.pole_count);
+    if ((spec.scheme == ir::BiasScheme::nsns && n % 2 != 0) || (spec.scheme == ir::BiasScheme::nnss && n % 4 != 0))
+        throw PowerOptimalError(fmt::format("the {} bias needs a pole count divisible by {}, and this actuator has {} poles",
+                                            scheme, spec.scheme == ir::BiasScheme::nsns ? 2 : 4, n));
+    for (std::size_t c = 0; c < alive.size(); ++c) {
+        const auto& set = sets[static_cast<std::size_t>(alive[c])];
+        int sign = 0;
+        for (const auto& member : set.members) {
+            const int s = member.sign * pole_pattern(spec.scheme, member.pole);
+            if (sign != 0 && s != sign)
+                throw PowerOptimalError(fmt::format(
+                    "the {} bias asks opposite currents of the poles of one coil set (pole {}): give the bias explicitly",
+                    scheme, member.pole + 1));
+            sign = s;
+        }
+        bias(static_cast<Eigen::Index>(c)) = sign * magnitude;
+    }
+    return bias;
+}
+
+}  // namespace
+
+MatrixXd set_to_pole_matrix(const model::MagneticModel& model) {
+    const auto& alive = model.coils.alive_sets;
+    MatrixXd s = MatrixXd::Zero(static_cast<Eigen::Index>(model.pole_count), static_cast<Eigen::Index>(alive.size()));
+    for (std::size_t c = 0; c < alive.size(); ++c)
+        for (const auto& member : model.actuator.coils.sets[static_cast<std::size_t>(alive[c])].members)
+            s(member.pole, static_cast<Eigen::Index>(c)) = member.sign;
+    return s;
+}
+
+std::vector<MatrixXd> set_force_matrices(const model::MagneticModel& model, const NominalModel& nominal) {
+    const MatrixXd vs = nominal.V * set_to_pole_matrix(model);
+    std::vector<MatrixXd> y;
+    for (const auto& d : nominal.energy_gradient) {
+        MatrixXd m = -(vs.transpose() * d.asDiagonal() * vs);
+        m = 0.5 * (m + m.transpose());
+        const double scale = m.cwiseAbs().maxCoeff();
+        for (Eigen::Index i = 0; i < m.size(); ++i)
+            if (std::abs(m.data()[i]) <= 1e-13 * scale) m.data()[i] = 0.0;
+        y.push_back(m);
+    }
+    return y;
+}
+
+PowerOptimalProblem power_optimal_problem(const model::MagneticModel& model, const NominalModel& nominal) {
+    const auto& spec = spec_of(model);
+    PowerOptimalProblem p;
+    p.Y = set_force_matrices(model, nominal);
+    for (const auto& dof : model.actuator.dofs) p.force_names.push_back(dof.name);
+    const auto s = static_cast<Eigen::Index>(model.coils.alive_sets.size());
+    switch (spec.scheme) {
+        case ir::BiasScheme::explicit_vector:
+            if (static_cast<Eigen::Index>(spec.bias.size()) != s)
+                throw PowerOptimalError(fmt::format("the bias has {} entries, but the actuator has {} coil sets carrying current",
+                                                    spec.bias.size(), s));
+            p.bias.resize(s);
+            for (Eigen::Index c = 0; c < s; ++c) p.bias(c) = to_double(spec.bias[static_cast<std::size_t>(c)]);
+            break;
+        case ir::BiasScheme::nsns:
+        case ir::BiasScheme::nnss: p.bias = scheme_bias(model); break;
+        case ir::BiasScheme::linearization:
+            throw PowerOptimalError(
+                "the 'linearization' bias scheme needs the bias linearization solver (issue 3), which this build does "
+                "not have yet: give the bias explicitly or as NSNS/NNSS");
+    }
+    if (spec.weights.empty()) {
+        p.Q = MatrixXd::Identity(s, s);
+    } else {
+        if (static_cast<Eigen::Index>(spec.weights.size()) != s)
+            throw PowerOptimalError(fmt::format("the weighting Q has {} rows, but the actuator has {} coil sets carrying current",
+                                                spec.weights.size(), s));
+        p.Q.resize(s, s);
+        for (Eigen::Index r = 0; r < s; ++r) {
+            const auto& row = spec.weights[static_cast<std::size_t>(r)];
+            if (static_cast<Eigen::Index>(row.size()) != s)
+                throw PowerOptimalError(fmt::format("row {} of the weighting Q has {} entries, expected {}", r + 1, row.size(), s));
+            for (Eigen::Index c = 0; c < s; ++c) p.Q(r, c) = to_double(row[static_cast<std::size_t>(c)]);
+        }
+    }
+    check_bias(p);
+    return p;
+}
+
+FluxMap flux_map(const model::MagneticModel& model, const NominalModel& nominal) {
+    FluxMap flux;
+    const auto& a = model.actuator;
+    if (!a.iron.saturation) return flux;
+    flux.saturation = to_double(*a.iron.saturation);
+    const MatrixXd pole_b = nominal.V * set_to_pole_matrix(model);  // T per A of set current
+    std::vector<VectorXd> rows;
+    for (Eigen::Index p = 0; p < pole_b.rows(); ++p) {
+        rows.push_back(pole_b.row(p).transpose());
+        flux.names.push_back("pole " + std::to_string(a.poles[static_cast<std::size_t>(p)].number));
+    }
+    // Segment t of a circuit joins its poles t and t+1. Flux conservation at
+    // the stator nodes fixes the segment fluxes up to one circulating flux;
+    // Ampère's law round the iron loop (no coil on the ring) fixes that:
+    // Σ (l_t/A_t) φ_t = 0. The journal carries the same pole fluxes back.
+    for (const auto& circuit : a.circuits) {
+        const std::size_t segments = circuit.segment_count();
+        std::vector<VectorXd> pole_flux;  // Wb per A, in circuit order
+        for (int p : circuit.poles)
+            pole_flux.push_back(pole_b.row(p).transpose() * to_double(a.poles[static_cast<std::size_t>(p)].area));
+        for (const auto& [path, label] : {std::pair{&circuit.back_iron, "back iron"}, std::pair{&circuit.journal, "journal"}}) {
+            if (!*path) continue;
+            const auto& iron = **path;
+            std::vector<VectorXd> cumulative;
+            VectorXd running = VectorXd::Zero(pole_b.cols());
+            for (std::size_t t = 0; t < segments; ++t) {
+                running += pole_flux[t];
+                cumulative.push_back(running);
+            }
+            VectorXd circulation = VectorXd::Zero(pole_b.cols());
+            if (segments > 1) {
+                double weight_sum = 0;
+                for (std::size_t t = 0; t < segments; ++t) {
+                    const double w = to_double(iron.lengths[t]) / to_double(iron.areas[t]);
+                    circulation -= w * cumulative[t];
+                    weight_sum += w;
+                }
+                circulation /= weight_sum;
+            }
+            for (std::size_t t = 0; t < segments; ++t) {
+                rows.push_back((cumulative[t] + circulation) / to_double(iron.areas[t]));
+                const int from = a.poles[static_cast<std::size_t>(circuit.poles[t])].number;
+                const int to = a.poles[static_cast<std::size_t>(circuit.poles[(t + 1) % circuit.poles.size()])].number;
+                flux.names.push_back(fmt::format("{} {}-{}", label, from, to));
+            }
+        }
+    }
+    flux.per_current.resize(static_cast<Eigen::Index>(rows.size()), pole_b.cols());
+    for (std::size_t r = 0; r < rows.size(); ++r) flux.per_current.row(static_cast<Eigen::Index>(r)) = rows[r].transpose();
+    return flux;
+}
+
+PowerOptimalTable build_table(const PowerOptimalProblem& p, double force_max, int angles, int magnitudes) {
+    const Eigen::Index s = p.set_count(), k = p.dof_count();
+    PowerOptimalTable table;
+    table.set_count = s;
+    table.dof_count = k;
+    table.force_max = force_max;
+    table.magnitudes = magnitudes;
+    const double h = force_max / (magnitudes - 1);
+    std::vector<double> nodes(static_cast<std::size_t>(magnitudes));
+    for (int m = 0; m < magnitudes; ++m) nodes[static_cast<std::size_t>(m)] = m * h;
+    const auto fold_error = [&](const Fold& fold) {
+        std::string where;
+        for (Eigen::Index j = 0; j < k; ++j)
+            where += fmt::format("{}{} {:.6g}", j ? ", " : "", p.force_names[static_cast<std::size_t>(j)], fold.direction(j));
+        return PowerOptimalError(fmt::format(
+            "the KKT matrix of eq 15 turns singular (a fold of the power-optimal map) at force magnitude {:.6g} in "
+            "direction ({}): no table is emitted past it; lower force_max below {:.6g}",
+            fold.magnitude, where, fold.magnitude));
+    };
+    const auto push = [&](const VectorXd& v) {
+        for (Eigen::Index c = 0; c < s; ++c) table.values.push_back(v(c));
+    };
+
+    if (k == 1) {
+        VectorXd plus(1), minus(1);
+        plus << 1.0;
+        minus << -1.0;
+        const RayNodes up = trace_ray(p, plus, nodes), down = trace_ray(p, minus, nodes);
+        if (down.fold) throw fold_error(*down.fold);
+        if (up.fold) throw fold_error(*up.fold);
+        for (int m = 0; m < 2 * magnitudes - 1; ++m) {
+            const OptimalPoint& at = m < magnitudes - 1 ? down.nodes[static_cast<std::size_t>(magnitudes - 1 - m)]
+                                                        : up.nodes[static_cast<std::size_t>(m - (magnitudes - 1))];
+            table.max_residual = std::max(table.max_residual, at.residual);
+            push(at.currents);
+            push(h * sensitivity(p, at, plus).head(s));
+        }
+        return table;
+    }
+    if (k != 2) throw PowerOptimalError("power-optimal tables are laid out for one or two force dofs; this actuator has " + std::to_string(k));
+
+    table.angles = angles;
+    const double dtheta = two_pi / angles;
+    for (int a = 0; a < angles; ++a) {
+        const double theta = a * dtheta;
+        VectorXd u(2), normal(2);
+        u << std::cos(theta), std::sin(theta);
+        normal << -std::sin(theta), std::cos(theta);
+        const RayNodes ray = trace_ray(p, u, nodes);
+        if (ray.fold) throw fold_error(*ray.fold);
+        for (int m = 0; m < magnitudes; ++m) {
+            const OptimalPoint& at = ray.nodes[static_cast<std::size_t>(m)];
+            table.max_residual = std::max(table.max_residual, at.residual);
+            const VectorXd z_s = sensitivity(p, at, u);
+            const VectorXd z_theta = sensitivity(p, at, nodes[static_cast<std::size_t>(m)] * normal);
+            VectorXd rhs = VectorXd::Zero(s + k);
+            rhs.tail(k) = normal;
+            const VectorXd z_s_theta = second_sensitivity(p, at, z_s, z_theta, rhs);
+            push(at.currents);
+            push(h * z_s.head(s));
+            push(dtheta * z_theta.head(s));
+            push(h * dtheta * z_s_theta.head(s));
+        }
+    }
+    return table;
+}
+
+VectorXd interpolate_table(const PowerOptimalTable& t, const VectorXd& force) {
+    const Eigen::Index s = t.set_count;
+    const auto at = [&](std::size_t node, int d, int per_node) {
+        return Eigen::Map<const VectorXd>(t.values.data() + (node * static_cast<std::size_t>(per_node) + static_cast<std::size_t>(d)) * static_cast<std::size_t>(s), s);
+    };
+    const double h = t.force_max / (t.magnitudes - 1);
+    if (t.dof_count == 1) {
+        const double f = std::clamp(force(0), -t.force_max, t.force_max);
+        const double v = (f + t.force_max) / h;
+        const int m = std::min(static_cast<int>(v), 2 * t.magnitudes - 3);
+        const Hermite w(v - m);
+        const auto m0 = static_cast<std::size_t>(m);
+        return w.h00 * at(m0, 0, 2) + w.h10 * at(m0, 1, 2) + w.h01 * at(m0 + 1, 0, 2) + w.h11 * at(m0 + 1, 1, 2);
+    }
+    double magnitude = std::hypot(force(0), force(1));
+    double theta = std::atan2(force(1), force(0));
+    if (theta < 0) theta += two_pi;
+    magnitude = std::min(magnitude, t.force_max);
+    const double u = theta / (two_pi / t.angles);
+    const int a = std::min(static_cast<int>(u), t.angles - 1);
+    const int a1 = (a + 1) % t.angles;
+    const double v = magnitude / h;
+    const int m = std::min(static_cast<int>(v), t.magnitudes - 2);
+    const Hermite wr(v - m), wt(u - a);
+    VectorXd out = VectorXd::Zero(s);
+    const auto node = [&](int angle, int mag) { return static_cast<std::size_t>(angle * t.magnitudes + mag); };
+    const double hr[2][2] = {{wr.h00, wr.h10}, {wr.h01, wr.h11}};  // [end][value/slope]
+    const double ht[2][2] = {{wt.h00, wt.h10}, {wt.h01, wt.h11}};
+    for (int er = 0; er < 2; ++er)
+        for (int et = 0; et < 2; ++et) {
+            const std::size_t n = node(et ? a1 : a, m + er);
+            out += hr[er][0] * ht[et][0] * at(n, 0, 4) + hr[er][1] * ht[et][0] * at(n, 1, 4) +
+                   hr[er][0] * ht[et][1] * at(n, 2, 4) + hr[er][1] * ht[et][1] * at(n, 3, 4);
+        }
+    return out;
+}
+
+VectorXd PaperBiasLinearization::currents(const VectorXd& force) const {
+    // Eq 28 in the paper's frame, where poles 8 and 1 straddle its x axis at
+    // ∓22.5° (Figure 1): horseshoes (8,1), (2,3), (4,5), (6,7). The actuator's
+    // force is turned into that frame first.
+    static constexpr double w[8][3] = {{1, 1, 0},  {-1, 0, -1}, {1, 0, 1},  {-1, 1, 0},
+                                       {1, -1, 0}, {-1, 0, 1},  {1, 0, -1}, {-1, -1, 0}};
+    const double gain = 1.0 / std::cos(std::numbers::pi / 8);
+    const double c = std::cos(frame_angle), s = std::sin(frame_angle);
+    const double f1 = (c * force(0) + s * force(1)) / force_scale;
+    const double f2 = (-s * force(0) + c * force(1)) / force_scale;
+    VectorXd i(8);
+    for (int p = 0; p < 8; ++p) i(p) = 0.5 * (w[p][0] + w[p][1] * gain * f1 + w[p][2] * gain * f2);
+    return current_scale * i;
+}
+
+std::optional<PaperBiasLinearization> paper_bias_linearization(const model::MagneticModel& model,
+                                                               const NominalModel& nominal) {
+    const auto& a = model.actuator;
+    if (model.pole_count != 8 || model.dof_count != 2 || !a.iron.saturation || a.circuits.size() != 1) return std::nullopt;
+    if (model.coils.alive_sets.size() != 8) return std::nullopt;
+    const MatrixXd s = set_to_pole_matrix(model);
+    if (!s.isIdentity(0)) return std::nullopt;
+    const double area = to_double(a.poles[0].area), turns = to_double(a.poles[0].turns), g0 = nominal.gaps(0);
+    if (!a.poles[0].angle) return std::nullopt;
+    const double first = to_double(*a.poles[0].angle);
+    for (std::size_t p = 0; p < 8; ++p) {
+        const auto& pole = a.poles[p];
+        if (!pole.angle) return std::nullopt;
+        const double theta = first + static_cast<double>(p) * std::numbers::pi / 4;
+        if (std::abs(std::remainder(to_double(*pole.angle) - theta, two_pi)) > 1e-12) return std::nullopt;
+        if (std::abs(to_double(pole.area) - area) > 1e-12 * area || std::abs(to_double(pole.turns) - turns) > 1e-12 * turns ||
+            std::abs(nominal.gaps(static_cast<Eigen::Index>(p)) - g0) > 1e-12 * g0)
+            return std::nullopt;
+        const double gx = to_double(model.gap_gradient[0][p].subs(model.nominal));
+        const double gy = to_double(model.gap_gradient[1][p].subs(model.nominal));
+        if (std::abs(gx + std::cos(theta)) > 1e-12 || std::abs(gy + std::sin(theta)) > 1e-12) return std::nullopt;
+    }
+    const double bsat = to_double(*a.iron.saturation);
+    return PaperBiasLinearization{g0 * bsat / (mu0() * turns), area * bsat * bsat / mu0(), first - std::numbers::pi / 8};
+}
+
+std::optional<VectorXd> set_resistances(const model::MagneticModel& model) {
+    const auto& coils = model.actuator.coils;
+    if (!coils.resistance) return std::nullopt;
+    const double r = to_double(*coils.resistance);
+    VectorXd out(static_cast<Eigen::Index>(model.coils.alive_sets.size()));
+    for (std::size_t c = 0; c < model.coils.alive_sets.size(); ++c)
+        out(static_cast<Eigen::Index>(c)) =
+            r * static_cast<double>(coils.sets[static_cast<std::size_t>(model.coils.alive_sets[c])].members.size());
+    return out;
+}
+
+PowerOptimalSolution solve_power_optimal(const model::MagneticModel& model, const NominalModel& nominal) {
+    const auto& spec = spec_of(model);
+    PowerOptimalSolution out;
+    try {
+        out.problem = power_optimal_problem(model, nominal);
+        const double force_max = to_double(spec.force_max);
+        out.table = build_table(out.problem, force_max, spec.angles, spec.magnitudes);
+        const MatrixXd set_to_pole = set_to_pole_matrix(model);
+        out.independent_from_set = nominal.K.completeOrthogonalDecomposition().solve(set_to_pole);
+        out.paper = paper_bias_linearization(model, nominal);
+        out.resistances = set_resistances(model);
+
+        // Directions of the table (two for one dof).
+        const Eigen::Index s = out.problem.set_count(), k = out.problem.dof_count();
+        std::vector<VectorXd> directions;
+        std::vector<double> angle_of;
+        if (k == 1) {
+            directions = {VectorXd::Constant(1, 1.0), VectorXd::Constant(1, -1.0)};
+            angle_of = {0.0, std::numbers::pi};
+        } else {
+            for (int a = 0; a < spec.angles; ++a) {
+                const double theta = a * two_pi / spec.angles;
+                VectorXd u(2);
+                u << std::cos(theta), std::sin(theta);
+                directions.push_back(u);
+                angle_of.push_back(theta);
+            }
+        }
+        const int magnitudes = spec.magnitudes;
+        const double h = force_max / (magnitudes - 1);
+        std::vector<double> nodes;
+        for (int m = 0; m < magnitudes; ++m) nodes.push_back(m * h);
+
+        // Node currents per direction, read back from the table (its node values are exact points).
+        const auto node_currents = [&](std::size_t d, int m) -> VectorXd {
+            const auto& t = out.table;
+            std::size_t index;
+            if (k == 1) index = static_cast<std::size_t>(d == 0 ? magnitudes - 1 + m : magnitudes - 1 - m) * 2;
+            else index = (d * static_cast<std::size_t>(magnitudes) + static_cast<std::size_t>(m)) * 4;
+            return Eigen::Map<const VectorXd>(t.values.data() + index * static_cast<std::size_t>(s), s);
+        };
+        const auto cost = [&](const VectorXd& i) { return i.dot(out.problem.Q * i); };
+        const auto watts = [&](const VectorXd& i) { return i.dot(out.resistances->asDiagonal() * i); };
+        for (int m = 0; m < magnitudes; ++m) {
+            PowerLevel level;
+            level.force = nodes[static_cast<std::size_t>(m)];
+            level.cost_min = std::numeric_limits<double>::infinity();
+            level.cost_max = 0;
+            for (std::size_t d = 0; d < directions.size(); ++d) {
+                const VectorXd i = node_currents(d, m);
+                level.cost_min = std::min(level.cost_min, cost(i));
+                level.cost_max = std::max(level.cost_max, cost(i));
+                if (out.resistances) {
+                    level.watts_min = std::min(level.watts_min.value_or(watts(i)), watts(i));
+                    level.watts_max = std::max(level.watts_max.value_or(watts(i)), watts(i));
+                }
+                if (out.paper) {
+                    const VectorXd b = out.paper->currents(level.force * directions[d]);
+                    level.linearization_cost_min = std::min(level.linearization_cost_min.value_or(cost(b)), cost(b));
+                    level.linearization_cost_max = std::max(level.linearization_cost_max.value_or(cost(b)), cost(b));
+                    if (out.resistances) {
+                        level.linearization_watts_min = std::min(level.linearization_watts_min.value_or(watts(b)), watts(b));
+                        level.linearization_watts_max = std::max(level.linearization_watts_max.value_or(watts(b)), watts(b));
+                    }
+                }
+            }
+            out.power.push_back(level);
+        }
+
+        const FluxMap flux = flux_map(model, nominal);
+        // Eq 28 is linear in f: each flux row reaches B_sat at one magnitude.
+        const auto linearization_reach = [&](const VectorXd& u) -> std::optional<double> {
+            const VectorXd b0 = flux.per_current * out.paper->currents(VectorXd::Zero(2));
+            const VectorXd slope = flux.per_current * out.paper->currents(u) - b0;
+            double best = std::numeric_limits<double>::infinity();
+            for (Eigen::Index r = 0; r < b0.size(); ++r) {
+                if (slope(r) == 0) continue;
+                for (double target : {flux.saturation, -flux.saturation}) {
+                    const double reach = (target - b0(r)) / slope(r);
+                    if (reach > 0) best = std::min(best, reach);
+                }
+            }
+            if (!std::isfinite(best)) return std::nullopt;
+            return best;
+        };
+        if (flux.saturation > 0) {
+            for (std::size_t d = 0; d < directions.size(); ++d) {
+                DirectionalSaturation sat;
+                sat.angle = angle_of[d];
+                RayNodes ray;
+                for (int m = 0; m < magnitudes; ++m) {
+                    const VectorXd i = node_currents(d, m);
+                    // Multipliers are not stored in the table: recover them by Newton from the node currents.
+                    const VectorXd z0 = VectorXd::Zero(k);
+                    ray.nodes.push_back(newton_correct(out.problem, nodes[static_cast<std::size_t>(m)] * directions[d], i,
+                                                       m == 0 ? z0 : ray.nodes.back().multipliers));
+                }
+                if (const auto point = saturation_along(out.problem, flux, directions[d], ray, nodes)) {
+                    sat.power_optimal = point->magnitude;
+                    sat.power_optimal_limit = point->which;
+                }
+                if (out.paper) sat.bias_linearization = linearization_reach(directions[d]);
+                out.saturation.push_back(sat);
+            }
+            if (out.paper) {
+                double capacity = std::numeric_limits<double>::infinity();
+                for (int a = 0; a < 1440; ++a) {
+                    VectorXd u(2);
+                    u << std::cos(a * two_pi / 1440), std::sin(a * two_pi / 1440);
+                    capacity = std::min(capacity, linearization_reach(u).value_or(capacity));
+                }
+                if (std::isfinite(capacity)) out.linearization_capacity = capacity;
+            }
+        }
+    } catch (const PowerOptimalError& e) {
+        throw SpecError(spec.where, e.what());
+    }
+    return out;
+}
+
+}  // namespace ambc::solve

@@ -1,0 +1,111 @@
+// The power-optimal inverse of one actuator, from its spec and nominal model:
+// the problem in coil-set currents, the look-up table the header stores, the
+// saturation limits and the power it costs, beside the paper's bias
+// linearization (eq 28) where the actuator is the paper's 8-pole bearing.
+#pragma once
+
+#include <Eigen/Dense>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "model/magnetic_model.hpp"
+#include "solve/nominal.hpp"
+#include "solve/power_optimal.hpp"
+
+namespace ambc::solve {
+
+// Pole currents from coil-set currents: I = set_to_pole · i (n × s).
+Eigen::MatrixXd set_to_pole_matrix(const model::MagneticModel& model);
+
+// Y_j = −(V S)' D_j (V S) with S = set_to_pole: F_j = i'Y_j i in set currents.
+std::vector<Eigen::MatrixXd> set_force_matrices(const model::MagneticModel& model, const NominalModel& nominal);
+
+// The spec's bias, weighting and the force matrices. Throws
+// PowerOptimalError for a bias scheme the actuator has no meaning for.
+PowerOptimalProblem power_optimal_problem(const model::MagneticModel& model, const NominalModel& nominal);
+
+// Pole and iron-segment flux densities per set current [T/A]; empty
+// (saturation 0) when the spec gives no B_sat.
+FluxMap flux_map(const model::MagneticModel& model, const NominalModel& nominal);
+
+// Table layout, shared by the emitter and the tests.
+//  Two dofs: a polar grid. Angle a = 0..A−1 at θ_a = 2πa/A, magnitude
+//  m = 0..M−1 at s_m = m·h, h = force_max/(M−1). Node (a, m) holds four
+//  vectors of set currents, each scaled to amperes per cell:
+//  i, h·∂i/∂s, Δθ·∂i/∂θ, h·Δθ·∂²i/∂s∂θ (Δθ = 2π/A): the data of bicubic
+//  Hermite interpolation, exact derivatives from the KKT system.
+//  One dof: a line. Node m = 0..2M−2 at f_m = −force_max + m·h holds
+//  i and h·di/df.
+struct PowerOptimalTable {
+    Eigen::Index set_count = 0;
+    Eigen::Index dof_count = 0;
+    double force_max = 0;
+    int angles = 0;      // two dofs only
+    int magnitudes = 0;  // M
+    std::vector<double> values;  // flattened as described above, sets fastest
+    double max_residual = 0;     // worst relative residual of eq 14 over the nodes
+};
+
+PowerOptimalTable build_table(const PowerOptimalProblem& problem, double force_max, int angles, int magnitudes);
+
+// Evaluates the table as the emitted header does (double precision): the
+// compiler's own reference for the round trip.
+Eigen::VectorXd interpolate_table(const PowerOptimalTable& table, const Eigen::VectorXd& force);
+
+// The power paper's eq 28 for its 8-pole bearing: currents of the
+// opposed-horseshoe bias linearization with flux half-way to saturation.
+// Present only when the actuator is that bearing (8 equal poles 45° apart,
+// one independent coil each, two dofs, B_sat given). The paper's pole 1 sits
+// 22.5° above its x axis; an actuator whose pole 1 is elsewhere gets eq 28 in
+// a frame turned to match (radial8's pole 1 at 0°: frame at −22.5°).
+struct PaperBiasLinearization {
+    double current_scale = 0;  // A per unit of nondimensional current (eq 2): g0·B_sat/(μ0·N)
+    double force_scale = 0;    // N per unit of nondimensional force (eq 2): a·B_sat²/μ0
+    double frame_angle = 0;    // rad: the eq-28 frame's x axis in actuator coordinates
+    [[nodiscard]] Eigen::VectorXd currents(const Eigen::VectorXd& force) const;  // set currents [A]
+};
+std::optional<PaperBiasLinearization> paper_bias_linearization(const model::MagneticModel& model,
+                                                               const NominalModel& nominal);
+
+// Set-circuit resistances [ohm] (members in series), when the spec gives a coil resistance.
+std::optional<Eigen::VectorXd> set_resistances(const model::MagneticModel& model);
+
+// Power against force magnitude (power paper Figure 5), over the table's
+// directions: cost i'Qi [A²] and, with a coil resistance, watts.
+struct PowerLevel {
+    double force = 0;
+    double cost_min = 0, cost_max = 0;
+    std::optional<double> watts_min, watts_max;
+    std::optional<double> linearization_cost_min, linearization_cost_max;  // eq 28, when available
+    std::optional<double> linearization_watts_min, linearization_watts_max;
+};
+
+// Force magnitude per direction where the flux first reaches B_sat.
+struct DirectionalSaturation {
+    double angle = 0;                           // rad; 0 or pi for one dof
+    std::optional<double> power_optimal;        // nullopt: not within force_max
+    std::string power_optimal_limit;            // which pole or iron segment
+    std::optional<double> bias_linearization;   // eq 28, when available
+};
+
+struct PowerOptimalSolution {
+    PowerOptimalProblem problem;
+    PowerOptimalTable table;
+    Eigen::MatrixXd independent_from_set;  // m × s: î = P·i, the base header's currents
+    std::vector<PowerLevel> power;
+    std::vector<DirectionalSaturation> saturation;
+    std::optional<PaperBiasLinearization> paper;
+    std::optional<Eigen::VectorXd> resistances;
+    // Eq 28's load capacity: the largest |f| every direction reaches within
+    // B_sat, over 1440 directions (the table's directions may miss the worst one).
+    std::optional<double> linearization_capacity;
+};
+
+// Everything above for the spec's `inverse:`; throws SpecError pointing at it
+// when the bias fails eq 10-11, a fold stops the continuation inside the
+// force range, or the actuator has more than two dofs (no table layout yet).
+PowerOptimalSolution solve_power_optimal(const model::MagneticModel& model, const NominalModel& nominal);
+
+}  // namespace ambc::solve

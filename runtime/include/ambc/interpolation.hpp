@@ -1,0 +1,97 @@
+// Cubic Hermite look-up tables: what an emitted power-optimal inverse reads.
+// Header-only, C++17, no heap, no exceptions; T is the scalar (float or double).
+//
+// Layouts (the compiler writes them; solve/power_optimal_inverse.hpp):
+//  line:  node m at x_m = x_min + m·h holds  v, h·dv/dx            (2 vectors)
+//  polar: node (a, m) at θ_a = 2πa/A, s_m = m·h holds
+//         v, h·∂v/∂s, Δθ·∂v/∂θ, h·Δθ·∂²v/∂s∂θ                      (4 vectors)
+// Derivatives are stored pre-scaled to one cell, so the interpolant is a
+// sum of table entries times Hermite weights and nothing else.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+
+namespace ambc {
+
+namespace detail {
+
+template <typename T>
+struct HermiteWeights {
+    T value0, slope0, value1, slope1;
+};
+
+template <typename T>
+constexpr HermiteWeights<T> hermite_weights(T t) noexcept {
+    const T t2 = t * t;
+    const T t3 = t2 * t;
+    return {T(2) * t3 - T(3) * t2 + T(1), t3 - T(2) * t2 + t, T(3) * t2 - T(2) * t3, t3 - t2};
+}
+
+template <typename T, std::size_t N>
+constexpr void accumulate(std::array<T, N>& out, const T* entry, T weight) noexcept {
+    for (std::size_t c = 0; c < N; ++c) out[c] += weight * entry[c];
+}
+
+}  // namespace detail
+
+// x outside [x_min, x_min + (Nodes−1)·h] is clamped to the nearest end.
+template <typename T, std::size_t Sets, std::size_t Nodes>
+constexpr std::array<T, Sets> hermite_line(const std::array<T, Nodes * 2 * Sets>& table, T x_min, T step, T x) noexcept {
+    static_assert(Nodes >= 2, "a line table needs two nodes");
+    T v = (x - x_min) / step;
+    if (!(v > T(0))) v = T(0);  // also catches NaN
+    if (v > T(Nodes - 1)) v = T(Nodes - 1);
+    std::size_t m = static_cast<std::size_t>(v);
+    if (m > Nodes - 2) m = Nodes - 2;
+    const auto w = detail::hermite_weights(v - static_cast<T>(m));
+    std::array<T, Sets> out{};
+    const T* node = table.data() + m * 2 * Sets;
+    detail::accumulate(out, node, w.value0);
+    detail::accumulate(out, node + Sets, w.slope0);
+    detail::accumulate(out, node + 2 * Sets, w.value1);
+    detail::accumulate(out, node + 3 * Sets, w.slope1);
+    return out;
+}
+
+// (f1, f2) in polar form: magnitude clamped to s_max = (Magnitudes−1)·h,
+// direction kept. Bicubic Hermite in (s, θ), periodic in θ.
+template <typename T, std::size_t Sets, std::size_t Angles, std::size_t Magnitudes>
+inline std::array<T, Sets> hermite_polar(const std::array<T, Angles * Magnitudes * 4 * Sets>& table, T step, T f1,
+                                         T f2) noexcept {
+    static_assert(Angles >= 2 && Magnitudes >= 2, "a polar table needs two angles and two magnitudes");
+    constexpr T two_pi = T(6.283185307179586476925286766559);
+    constexpr T cells_per_radian = T(Angles) / two_pi;
+    T theta = std::atan2(f2, f1);
+    if (theta < T(0)) theta += two_pi;
+    T u = theta * cells_per_radian;
+    if (!(u > T(0))) u = T(0);
+    std::size_t a = static_cast<std::size_t>(u);
+    if (a > Angles - 1) a = Angles - 1;
+    const std::size_t a1 = a + 1 == Angles ? 0 : a + 1;
+
+    T v = std::sqrt(f1 * f1 + f2 * f2) / step;
+    if (!(v > T(0))) v = T(0);
+    if (v > T(Magnitudes - 1)) v = T(Magnitudes - 1);
+    std::size_t m = static_cast<std::size_t>(v);
+    if (m > Magnitudes - 2) m = Magnitudes - 2;
+
+    const auto wr = detail::hermite_weights(v - static_cast<T>(m));
+    const auto wt = detail::hermite_weights(u - static_cast<T>(a));
+    std::array<T, Sets> out{};
+    const auto corner = [&](std::size_t angle, std::size_t magnitude, T r_value, T r_slope, T t_value, T t_slope) {
+        const T* node = table.data() + (angle * Magnitudes + magnitude) * 4 * Sets;
+        detail::accumulate(out, node, r_value * t_value);
+        detail::accumulate(out, node + Sets, r_slope * t_value);
+        detail::accumulate(out, node + 2 * Sets, r_value * t_slope);
+        detail::accumulate(out, node + 3 * Sets, r_slope * t_slope);
+    };
+    corner(a, m, wr.value0, wr.slope0, wt.value0, wt.slope0);
+    corner(a, m + 1, wr.value1, wr.slope1, wt.value0, wt.slope0);
+    corner(a1, m, wr.value0, wr.slope0, wt.value1, wt.slope1);
+    corner(a1, m + 1, wr.value1, wr.slope1, wt.value1, wt.slope1);
+    return out;
+}
+
+}  // namespace ambc

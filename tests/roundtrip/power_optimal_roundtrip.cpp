@@ -1,0 +1,68 @@
+// The emitted power-optimal headers, compiled with the controller flags
+// (-Werror -Wconversion -Wdouble-promotion, see tests/CMakeLists.txt), run
+// back through the base header's force(): the force of the interpolated
+// currents is within 0.1% of force_max of the force requested, over a grid far
+// finer than the table, for T = double; T = float agrees with it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "horseshoe1dof_power/horseshoe1dof_power_power_optimal.hpp"
+#include "radial8_power/radial8_power_power_optimal.hpp"
+
+namespace {
+
+TEST(PowerOptimalRoundTrip, EightPoleForceWithinATenthOfAPercent) {
+    namespace po = ambc::radial8_power::power_optimal;
+    const double fmax = po::force_max<double>;
+    double worst = 0;
+    for (int a = 0; a < 720; ++a)
+        for (int m = 0; m <= 80; ++m) {
+            const double theta = (a + 0.41) * 3.14159265358979323846 / 360, s = fmax * m / 80.0;
+            const ambc::radial8_power::Position<double> f{{s * std::cos(theta), s * std::sin(theta)}};
+            const auto made = ambc::radial8_power::force(po::currents_optimal(f), ambc::radial8_power::nominal_position<double>);
+            worst = std::max(worst, std::hypot(made[0] - f[0], made[1] - f[1]) / fmax);
+        }
+    EXPECT_LT(worst, 1e-3);
+    // Default resolution: the table alone fits in 64 KiB.
+    EXPECT_LE(sizeof(po::table<double>), 64U * 1024U);
+}
+
+TEST(PowerOptimalRoundTrip, EightPoleZeroForceIsTheBiasAndFloatAgrees) {
+    namespace po = ambc::radial8_power::power_optimal;
+    const auto at_zero = po::set_currents_optimal<double>({{0.0, 0.0}});
+    for (std::size_t c = 0; c < po::set_count; ++c) EXPECT_NEAR(at_zero[c], po::bias<double>[c], 1e-12);
+    const ambc::radial8_power::Position<float> ff{{123.0f, -211.0f}};
+    const ambc::radial8_power::Position<double> fd{{123.0, -211.0}};
+    const auto i_f = po::set_currents_optimal<float>(ff);
+    const auto i_d = po::set_currents_optimal<double>(fd);
+    for (std::size_t c = 0; c < po::set_count; ++c) EXPECT_NEAR(static_cast<double>(i_f[c]), i_d[c], 1e-5);
+    const auto made = ambc::radial8_power::force<float>(po::currents_optimal<float>(ff),
+                                                        ambc::radial8_power::nominal_position<float>);
+    EXPECT_NEAR(static_cast<double>(made[0]), 123.0, 0.5);
+    // Beyond force_max the magnitude is clamped and the direction kept.
+    const auto clamped = ambc::radial8_power::force(po::currents_optimal<double>({{3 * po::force_max<double>, 0.0}}),
+                                                    ambc::radial8_power::nominal_position<double>);
+    EXPECT_NEAR(clamped[0], po::force_max<double>, 1e-3 * po::force_max<double>);
+}
+
+TEST(PowerOptimalRoundTrip, OneDofCoversPlusAndMinusForceMax) {
+    namespace po = ambc::horseshoe1dof_power::power_optimal;
+    const double fmax = po::force_max<double>;
+    double worst = 0;
+    for (int m = 0; m <= 4000; ++m) {
+        const ambc::horseshoe1dof_power::Position<double> f{{-fmax + 2 * fmax * m / 4000.0}};
+        const auto made =
+            ambc::horseshoe1dof_power::force(po::currents_optimal(f), ambc::horseshoe1dof_power::nominal_position<double>);
+        worst = std::max(worst, std::abs(made[0] - f[0]) / fmax);
+    }
+    EXPECT_LT(worst, 1e-3);
+    // i2(f) = i1(−f) (power paper, Figure 3).
+    const auto plus = po::set_currents_optimal<double>({{0.3 * fmax}});
+    const auto minus = po::set_currents_optimal<double>({{-0.3 * fmax}});
+    EXPECT_NEAR(plus[1], minus[0], 1e-12);
+    const auto f_float = po::set_currents_optimal<float>({{0.3f * po::force_max<float>}});
+    EXPECT_NEAR(static_cast<double>(f_float[0]), plus[0], 1e-5);
+}
+
+}  // namespace

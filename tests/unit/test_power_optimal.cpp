@@ -1,0 +1,327 @@
+// The power-optimal inverse against the power paper (Meeker & Maslen):
+// the one-dof example in closed form (eq 18-25), the 8-pole bearing's
+// symmetry, √f growth and path independence (§5, eq 26-27), power against
+// eq 28's bias linearization (Figure 5), the bias conditions (eq 10-11), and
+// an independent direct minimisation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "pipeline.hpp"
+#include "solve/direct_minimisation.hpp"
+#include "solve/power_optimal.hpp"
+#include "solve/power_optimal_inverse.hpp"
+
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using namespace ambc;
+using namespace ambc::solve;
+
+std::string spec_path(const std::string& name) { return std::string(AMBC_SOURCE_DIR) + "/specs/" + name + ".yaml"; }
+
+const Compilation& radial8_power() {
+    static const Compilation c = compile_spec_file(spec_path("radial8_power"));
+    return c;
+}
+
+// Eq 18 in nondimensional form with i_o = c{1, 1} (eq 20), Q = I.
+PowerOptimalProblem one_dof(double c) {
+    PowerOptimalProblem p;
+    MatrixXd y(2, 2);
+    y << 1, 0, 0, -1;
+    p.Y = {y};
+    p.Q = MatrixXd::Identity(2, 2);
+    p.bias = VectorXd::Constant(2, c);
+    p.force_names = {"f"};
+    return p;
+}
+
+// Eq 22-23 solved by hand: i1 = c/(1+λ), i2 = c/(1−λ), and f = i1² − i2² is
+// strictly decreasing in λ on (−1, 1), so bisection finds the one λ.
+VectorXd one_dof_closed_form(double c, double f) {
+    double lo = -1 + 1e-15, hi = 1 - 1e-15;
+    const auto force = [&](double l) { return c * c / ((1 + l) * (1 + l)) - c * c / ((1 - l) * (1 - l)); };
+    for (int it = 0; it < 200; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (force(mid) > f ? lo : hi) = mid;
+    }
+    const double l = 0.5 * (lo + hi);
+    VectorXd i(2);
+    i << c / (1 + l), c / (1 - l);
+    return i;
+}
+
+TEST(PowerOptimalOneDof, TableNodesAreTheClosedFormOfEq22To25) {
+    for (double c : {0.05, 0.1, 0.25, 0.5}) {
+        const auto p = one_dof(c);
+        const auto table = build_table(p, 1.0, 0, 21);
+        EXPECT_LE(table.max_residual, 1e-10);
+        for (int m = 0; m < 41; ++m) {
+            const double f = -1.0 + m * 0.05;
+            const VectorXd expected = one_dof_closed_form(c, f);
+            const VectorXd node = Eigen::Map<const VectorXd>(table.values.data() + m * 4, 2);
+            EXPECT_NEAR(node(0), expected(0), 1e-10 * expected.norm()) << "c " << c << " f " << f;
+            EXPECT_NEAR(node(1), expected(1), 1e-10 * expected.norm()) << "c " << c << " f " << f;
+        }
+    }
+}
+
+TEST(PowerOptimalOneDof, SecondCurrentIsTheFirstMirrored) {
+    // Figure 3's remark: i2(f) = i1(−f).
+    const auto table = build_table(one_dof(0.25), 1.0, 0, 21);
+    for (double f : {0.0, 0.013, 0.2, 0.5, 0.77, 1.0}) {
+        VectorXd plus(1), minus(1);
+        plus << f;
+        minus << -f;
+        EXPECT_NEAR(interpolate_table(table, plus)(1), interpolate_table(table, minus)(0), 1e-12);
+    }
+}
+
+TEST(PowerOptimalOneDof, SmallBiasConvergesToEq19) {
+    // As c → 0 the map tends to i1 = √f, i2 = 0 for f > 0 (eq 19).
+    double previous = std::numeric_limits<double>::infinity();
+    for (double c : {0.5, 0.25, 0.1, 0.05, 0.01}) {
+        const auto table = build_table(one_dof(c), 1.0, 0, 41);
+        double worst = 0;
+        for (double f : {0.25, 0.5, 1.0}) {
+            VectorXd force(1);
+            force << f;
+            const VectorXd i = interpolate_table(table, force);
+            worst = std::max({worst, std::abs(i(0) - std::sqrt(f)), std::abs(i(1))});
+        }
+        EXPECT_LT(worst, previous) << "c " << c;
+        previous = worst;
+    }
+    EXPECT_LT(previous, 0.02);
+}
+
+TEST(PowerOptimalOneDof, InterpolatedForceWithinATenthOfAPercent) {
+    const auto p = one_dof(0.05);  // the steepest map of Figure 3
+    const auto table = build_table(p, 1.0, 0, 41);
+    for (int m = 0; m <= 4000; ++m) {
+        VectorXd f(1);
+        f << -1.0 + m * 0.0005;
+        const VectorXd i = interpolate_table(table, f);
+        EXPECT_NEAR(i.dot(p.Y[0] * i), f(0), 1e-3) << f(0);
+    }
+}
+
+TEST(PowerOptimalOneDof, HorseshoeSpecScalesToEq18) {
+    // Two horseshoes, one set each: F = k(i1² − i2²), so with i = √k·I the
+    // spec's problem is eq 18 and its bias 1 A is c = √k.
+    const Compilation c = compile_spec_file(spec_path("horseshoe1dof_power"));
+    ASSERT_TRUE(c.power_optimal);
+    const auto& p = c.power_optimal->problem;
+    ASSERT_EQ(p.Y.size(), 1U);
+    const double k = p.Y[0](0, 0);
+    EXPECT_GT(k, 0);
+    EXPECT_NEAR(p.Y[0](1, 1), -k, 1e-12 * k);
+    EXPECT_NEAR(p.Y[0](0, 1), 0, 1e-12 * k);
+    const auto& table = c.power_optimal->table;
+    const double h = table.force_max / (table.magnitudes - 1);
+    for (int m = 0; m < 2 * table.magnitudes - 1; ++m) {
+        const double force = -table.force_max + m * h;
+        const VectorXd expected = one_dof_closed_form(std::sqrt(k) * 1.0, force) / std::sqrt(k);
+        const VectorXd node = Eigen::Map<const VectorXd>(table.values.data() + m * 4, 2);
+        EXPECT_NEAR((node - expected).norm(), 0, 1e-10 * expected.norm()) << force;
+    }
+}
+
+TEST(PowerOptimalEightPole, EveryLegHasTheSameMapUpToRotation) {
+    // Rotating the force by 45° moves leg p's currents to leg p+1 with the
+    // bias sign flipped (NSNS → SNSN, and i → −i maps optima to optima).
+    const auto& t = radial8_power().power_optimal->table;
+    ASSERT_EQ(t.angles % 8, 0);
+    const int shift = t.angles / 8;
+    double scale = 0;
+    for (double v : t.values) scale = std::max(scale, std::abs(v));
+    for (int a = 0; a < t.angles; ++a)
+        for (int m = 0; m < t.magnitudes; ++m)
+            for (int leg = 0; leg < 8; ++leg) {
+                const auto at = [&](int angle, int pole) {
+                    return t.values[static_cast<std::size_t>(((angle % t.angles) * t.magnitudes + m) * 4 * 8 + pole)];
+                };
+                EXPECT_NEAR(at(a + shift, (leg + 1) % 8), -at(a, leg), 1e-9 * scale) << a << " " << m << " " << leg;
+            }
+}
+
+TEST(PowerOptimalEightPole, FacingLegGrowsLikeRootForceOppositeLegGoesToZero) {
+    const auto& solution = *radial8_power().power_optimal;
+    const auto& t = solution.table;
+    const auto leg = [&](int pole, double fx) {
+        VectorXd f(2);
+        f << fx, 0.0;
+        return interpolate_table(t, f)(pole);
+    };
+    const double fmax = t.force_max;
+    // Doubling a large force multiplies the facing leg's current by about √2 (Figure 4).
+    const double ratio = leg(0, fmax) / leg(0, fmax / 2);
+    EXPECT_NEAR(ratio, std::sqrt(2.0), 0.12);
+    // The opposite leg falls from its bias towards zero as force grows
+    // (at 0.71 nondimensional force it is down to half its bias).
+    double previous = leg(4, 0);
+    for (int m = 1; m <= 8; ++m) {
+        EXPECT_LT(leg(4, fmax * m / 8), previous) << m;
+        previous = leg(4, fmax * m / 8);
+    }
+    EXPECT_LT(std::abs(leg(4, fmax)), 0.55 * solution.problem.bias(4));
+    EXPECT_LT(std::abs(leg(4, fmax)), 0.15 * leg(0, fmax));
+    // At zero force every leg carries its bias.
+    EXPECT_NEAR(leg(0, 0), solution.problem.bias(0), 1e-12);
+}
+
+TEST(PowerOptimalEightPole, PathIndependence) {
+    // Bryson and Ho: two paths from f = 0 to one force give one answer.
+    const auto& p = radial8_power().power_optimal->problem;
+    VectorXd target(2);
+    target << 180.0, -140.0;
+    const RayNodes ray = trace_ray(p, target.normalized(), {target.norm()});
+    ASSERT_FALSE(ray.fold);
+    OptimalPoint start{VectorXd::Zero(2), p.bias, VectorXd::Zero(2), 0};
+    VectorXd corner(2);
+    corner << 0.0, 250.0;  // up along y first, then straight to the target
+    const OptimalPoint via = continue_along(p, continue_along(p, start, corner), target);
+    EXPECT_NEAR((via.currents - ray.nodes.back().currents).norm(), 0, 1e-10 * via.currents.norm());
+}
+
+TEST(PowerOptimalEightPole, DirectMinimisationAgreesWithTheTable) {
+    const auto& solution = *radial8_power().power_optimal;
+    const auto& p = solution.problem;
+    for (double fx : {-250.0, -60.0, 0.0, 35.0, 290.0})
+        for (double fy : {-200.0, 0.0, 10.0, 170.0}) {
+            VectorXd f(2);
+            f << fx, fy;
+            if (f.norm() > solution.table.force_max) continue;
+            const DirectResult direct = direct_minimise(p, f);
+            const RayNodes ray = trace_ray(p, f.norm() > 0 ? VectorXd(f.normalized()) : VectorXd::Unit(2, 0), {f.norm()});
+            ASSERT_FALSE(ray.fold);
+            EXPECT_LE((direct.currents - ray.nodes.back().currents).norm(), 1e-6 * ray.nodes.back().currents.norm())
+                << fx << " " << fy;
+        }
+}
+
+TEST(PowerOptimalEightPole, TableMeetsTheForceAccuracyEverywhere) {
+    // Force of the interpolated currents within 0.1% of force_max, on a grid
+    // far finer than the table's, through the model's force (F_j = i'Y_j i).
+    const auto& solution = *radial8_power().power_optimal;
+    const auto& t = solution.table;
+    double worst = 0;
+    for (int a = 0; a < 360; ++a)
+        for (int m = 0; m <= 60; ++m) {
+            const double theta = (a + 0.37) * std::numbers::pi / 180, s = t.force_max * m / 60.0;
+            VectorXd f(2);
+            f << s * std::cos(theta), s * std::sin(theta);
+            const VectorXd i = interpolate_table(t, f);
+            VectorXd made(2);
+            for (int j = 0; j < 2; ++j) made(j) = i.dot(solution.problem.Y[static_cast<std::size_t>(j)] * i);
+            worst = std::max(worst, (made - f).norm() / t.force_max);
+        }
+    EXPECT_LT(worst, 1e-3);
+    EXPECT_LE(t.values.size() * sizeof(double), 64U * 1024U);
+}
+
+TEST(PowerOptimalEightPole, Eq28MakesTheRequestedForce) {
+    // Eq 28 is exact (opposed horseshoes cancel the quadratic terms): its
+    // currents, through the model's force, give the force asked for.
+    const auto& solution = *radial8_power().power_optimal;
+    ASSERT_TRUE(solution.paper);
+    const auto& p = solution.problem;
+    for (double angle : {0.0, 0.3, 1.9, 4.0}) {
+        VectorXd f(2);
+        f << 150.0 * std::cos(angle), 150.0 * std::sin(angle);
+        const VectorXd i = solution.paper->currents(f);
+        for (int j = 0; j < 2; ++j)
+            EXPECT_NEAR(i.dot(p.Y[static_cast<std::size_t>(j)] * i), f(j), 1e-9 * f.norm()) << angle;
+    }
+    // Flux half-way to saturation at zero force (the bias of eq 28): b = ±1/2.
+    EXPECT_NEAR(solution.paper->currents(VectorXd::Zero(2))(0), 0.5 * solution.paper->current_scale, 1e-12);
+}
+
+TEST(PowerOptimalEightPole, PowerAgainstForceAsFigure5) {
+    const auto& solution = *radial8_power().power_optimal;
+    const auto& power = solution.power;
+    ASSERT_GE(power.size(), 4U);
+    // Eq 26: i_o = 1/4 NSNS → i'i = 8/16 nondimensional; eq 28: 8/4 = 2.
+    const double scale2 = solution.paper->current_scale * solution.paper->current_scale;
+    EXPECT_NEAR(power[0].cost_max, 0.5 * scale2, 1e-9 * scale2);
+    EXPECT_NEAR(*power[0].linearization_cost_max, 2.0 * scale2, 1e-9 * scale2);
+    // Power-optimal grows about linearly: equal steps in force, nearly equal steps in power.
+    const std::size_t last = power.size() - 1, mid = last / 2;
+    const double late = (power[last].cost_max - power[mid].cost_max) / static_cast<double>(last - mid);
+    const double early = (power[mid].cost_max - power[1].cost_max) / static_cast<double>(mid - 1);
+    EXPECT_NEAR(late / early, 1.0, 0.15);
+    // Bias linearization grows quadratically: P(f) − P(0) ∝ f² exactly.
+    for (std::size_t m = 1; m <= last; ++m) {
+        const double r = (*power[m].linearization_cost_max - *power[0].linearization_cost_max) /
+                         (*power[last].linearization_cost_max - *power[0].linearization_cost_max);
+        const double f = power[m].force / power[last].force;
+        EXPECT_NEAR(r, f * f, 1e-6) << m;
+    }
+    // And it costs more at every force level of the table (numbers in the report).
+    for (const auto& level : power) EXPECT_LT(level.cost_max, *level.linearization_cost_min) << level.force;
+    // Watts with 0.5 ohm per coil: half the cost in A².
+    EXPECT_NEAR(*power[0].watts_max, 0.5 * power[0].cost_max, 1e-9 * power[0].cost_max);
+}
+
+TEST(PowerOptimalEightPole, SaturationAgainstBiasLinearizationCapacity) {
+    // Eq 28 holds every flux at ½(±1 ± f·sec(π/8)) B_sat along its frame's
+    // axes, so its load capacity is cos(π/8) nondimensional (power paper §5).
+    const auto& solution = *radial8_power().power_optimal;
+    ASSERT_TRUE(solution.linearization_capacity);
+    EXPECT_NEAR(*solution.linearization_capacity / solution.paper->force_scale, std::cos(std::numbers::pi / 8), 1e-4);
+    // The spec's force_max stays below the power-optimal map's saturation in every direction.
+    ASSERT_FALSE(solution.saturation.empty());
+    for (const auto& sat : solution.saturation) EXPECT_FALSE(sat.power_optimal) << sat.angle;
+}
+
+TEST(PowerOptimalEightPole, SaturationForceFoundByBisection) {
+    // Towards pole 1 the facing pole saturates first; at the reported force
+    // its flux is B_sat (checked with a fresh Newton solve, not the bisection's).
+    const Compilation& c = radial8_power();
+    const auto& p = c.power_optimal->problem;
+    const FluxMap flux = flux_map(c.model, c.nominal);
+    std::vector<double> nodes;
+    for (int m = 0; m <= 12; ++m) nodes.push_back(600.0 * m / 12);
+    VectorXd u(2);
+    u << 1.0, 0.0;
+    const RayNodes ray = trace_ray(p, u, nodes);
+    ASSERT_FALSE(ray.fold);
+    const auto sat = saturation_along(p, flux, u, ray, nodes);
+    ASSERT_TRUE(sat);
+    EXPECT_EQ(sat->which, "pole 1");
+    const RayNodes at = trace_ray(p, u, {sat->magnitude});
+    EXPECT_NEAR((flux.per_current * at.nodes.back().currents).cwiseAbs().maxCoeff(), flux.saturation, 1e-9);
+    EXPECT_LT(sat->magnitude, *c.power_optimal->linearization_capacity);
+}
+
+TEST(PowerOptimalBias, ForceAtZeroIsRejected) {
+    auto p = one_dof(0.1);
+    p.bias << 0.1, 0.05;  // i_o'Y i_o ≠ 0 (eq 10)
+    try {
+        check_bias(p);
+        FAIL() << "accepted a bias that makes force";
+    } catch (const PowerOptimalError& e) {
+        EXPECT_NE(std::string(e.what()).find("eq 10"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("slew-rate"), std::string::npos) << e.what();
+    }
+}
+
+TEST(PowerOptimalBias, RankDeficientHIsRejected) {
+    // The flux-free vector {1, …, 1} on the 8-pole makes no force and no flux: H = 0 (eq 11).
+    auto p = radial8_power().power_optimal->problem;
+    p.bias = VectorXd::Constant(8, 1.0);
+    try {
+        check_bias(p);
+        FAIL() << "accepted a rank-deficient bias";
+    } catch (const PowerOptimalError& e) {
+        EXPECT_NE(std::string(e.what()).find("eq 11"), std::string::npos) << e.what();
+    }
+    // NNSS passes both conditions (paper §5's other candidate).
+    p.bias << 1, 1, -1, -1, 1, 1, -1, -1;
+    EXPECT_NO_THROW(check_bias(p));
+}
+
+}  // namespace
