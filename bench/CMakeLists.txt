@@ -21,3 +21,17 @@ add_dependencies(bench_compile ambc)
 target_compile_definitions(bench_compile PRIVATE AMBC_BINARY="$<TARGET_FILE:ambc>"
                                                  AMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(bench_compile PRIVATE benchmark::benchmark_main)
+
+# currents_optimal() of the emitted power-optimal table, beside force() and
+# online Newton, and the table build at 360 x 100.
+add_custom_command(OUTPUT ${AMBC_BENCH_GENERATED}/radial8_power/radial8_power.hpp
+                          ${AMBC_BENCH_GENERATED}/radial8_power/radial8_power_power_optimal.hpp
+  COMMAND $<TARGET_FILE:ambc> compile ${PROJECT_SOURCE_DIR}/specs/radial8_power.yaml -o ${AMBC_BENCH_GENERATED} > /dev/null
+  DEPENDS ambc ${PROJECT_SOURCE_DIR}/specs/radial8_power.yaml)
+add_custom_target(bench_power_optimal_headers
+  DEPENDS ${AMBC_BENCH_GENERATED}/radial8_power/radial8_power_power_optimal.hpp)
+add_executable(bench_power_optimal bench_power_optimal.cpp)
+add_dependencies(bench_power_optimal bench_power_optimal_headers)
+target_include_directories(bench_power_optimal PRIVATE ${AMBC_BENCH_GENERATED})
+target_compile_definitions(bench_power_optimal PRIVATE AMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(bench_power_optimal PRIVATE ambc_compiler ambc::runtime benchmark::benchmark_main)

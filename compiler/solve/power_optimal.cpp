@@ -118,13 +118,13 @@ void check_bias(const PowerOptimalProblem& p) {
     if (k > s) throw PowerOptimalError(fmt::format("{} forces cannot be set independently by {} coil currents", k, s));
 
     const double scale = y_norm(p) * p.bias.squaredNorm();
-    if (scale == 0) throw PowerOptimalError("the bias i_o is zero: every force change about f = 0 would be slew-rate limited (power paper eq 8)");
+    if (scale == 0) throw BiasError("the bias i_o is zero: every force change about f = 0 would be slew-rate limited (power paper eq 8)");
     MatrixXd h(k, s);
     for (Eigen::Index j = 0; j < k; ++j) {
         const auto& y = p.Y[static_cast<std::size_t>(j)];
         const double f0 = p.bias.dot(y * p.bias);
         if (std::abs(f0) > 1e-10 * scale)
-            throw PowerOptimalError(fmt::format(
+            throw BiasError(fmt::format(
                 "the bias i_o produces a force {:.6g} along {} at zero requested force (i_o'X i_o must be 0, power paper "
                 "eq 10): this bias cannot avoid slew-rate limiting",
                 f0, static_cast<std::size_t>(j) < p.force_names.size() ? p.force_names[static_cast<std::size_t>(j)] : "?"));
@@ -133,7 +133,7 @@ void check_bias(const PowerOptimalProblem& p) {
     Eigen::JacobiSVD<MatrixXd> svd(h);
     const auto& sigma = svd.singularValues();
     if (sigma(k - 1) <= 1e-9 * y_norm(p) * p.bias.norm())
-        throw PowerOptimalError(fmt::format(
+        throw BiasError(fmt::format(
             "H[i_o] has rank below {} (power paper eq 11): some force direction cannot be changed at f = 0 with finite "
             "di/dt, so this bias cannot avoid slew-rate limiting",
             k));

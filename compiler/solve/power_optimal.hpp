@@ -30,6 +30,12 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+// The bias itself is at fault: reported at the spec's `bias`.
+class BiasError : public PowerOptimalError {
+public:
+    using PowerOptimalError::PowerOptimalError;
+};
+
 struct PowerOptimalProblem {
     std::vector<Eigen::MatrixXd> Y;  // k symmetric matrices, s × s: F_j = i'Y_j i
     Eigen::MatrixXd Q;               // s × s, symmetric positive definite

@@ -44,7 +44,7 @@ VectorXd scheme_bias(const model::MagneticModel& model) {
     const double magnitude = to_double(*spec.bias_magnitude);
     const auto n = static_cast<int>(model.pole_count);
     if ((spec.scheme == ir::BiasScheme::nsns && n % 2 != 0) || (spec.scheme == ir::BiasScheme::nnss && n % 4 != 0))
-        throw PowerOptimalError(fmt::format("the {} bias needs a pole count divisible by {}, and this actuator has {} poles",
+        throw BiasError(fmt::format("the {} bias needs a pole count divisible by {}, and this actuator has {} poles",
                                             scheme, spec.scheme == ir::BiasScheme::nsns ? 2 : 4, n));
     for (std::size_t c = 0; c < alive.size(); ++c) {
         const auto& set = sets[static_cast<std::size_t>(alive[c])];
@@ -52,7 +52,7 @@ VectorXd scheme_bias(const model::MagneticModel& model) {
         for (const auto& member : set.members) {
             const int s = member.sign * pole_pattern(spec.scheme, member.pole);
             if (sign != 0 && s != sign)
-                throw PowerOptimalError(fmt::format(
+                throw BiasError(fmt::format(
                     "the {} bias asks opposite currents of the poles of one coil set (pole {}): give the bias explicitly",
                     scheme, member.pole + 1));
             sign = s;
@@ -96,7 +96,7 @@ PowerOptimalProblem power_optimal_problem(const model::MagneticModel& model, con
     switch (spec.scheme) {
         case ir::BiasScheme::explicit_vector:
             if (static_cast<Eigen::Index>(spec.bias.size()) != s)
-                throw PowerOptimalError(fmt::format("the bias has {} entries, but the actuator has {} coil sets carrying current",
+                throw BiasError(fmt::format("the bias has {} entries, but the actuator has {} coil sets carrying current",
                                                     spec.bias.size(), s));
             p.bias.resize(s);
             for (Eigen::Index c = 0; c < s; ++c) p.bias(c) = to_double(spec.bias[static_cast<std::size_t>(c)]);
@@ -448,6 +448,8 @@ PowerOptimalSolution solve_power_optimal(const model::MagneticModel& model, cons
                 if (std::isfinite(capacity)) out.linearization_capacity = capacity;
             }
         }
+    } catch (const BiasError& e) {
+        throw SpecError(spec.bias_where, e.what());
     } catch (const PowerOptimalError& e) {
         throw SpecError(spec.where, e.what());
     }

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 
 #include "pipeline.hpp"
@@ -322,6 +324,36 @@ TEST(PowerOptimalBias, RankDeficientHIsRejected) {
     // NNSS passes both conditions (paper §5's other candidate).
     p.bias << 1, 1, -1, -1, 1, 1, -1, -1;
     EXPECT_NO_THROW(check_bias(p));
+}
+
+}  // namespace
+
+namespace {
+
+// Specs the reader accepts but the power-optimal solve rejects: each file's
+// first line names its first diagnostic, as in tests/bad/.
+TEST(PowerOptimalBadSpecs, EachGivesTheDiagnosticItsFirstLineExpects) {
+    namespace fs = std::filesystem;
+    int checked = 0;
+    for (const auto& entry : fs::directory_iterator(std::string(AMBC_TESTS_DIR) + "/bad_power")) {
+        if (entry.path().extension() != ".yaml") continue;
+        SCOPED_TRACE(entry.path().filename().string());
+        std::ifstream in(entry.path());
+        std::string first_line;
+        std::getline(in, first_line);
+        const std::string prefix = "# expect: ";
+        ASSERT_EQ(first_line.rfind(prefix, 0), 0U);
+        try {
+            (void)compile_spec_file(entry.path().string());
+            ADD_FAILURE() << "compiled without error";
+        } catch (const SpecError& e) {
+            const auto& d = e.diagnostics().front();
+            EXPECT_EQ(std::to_string(d.where.line) + ":" + std::to_string(d.where.column) + ": error: " + d.message,
+                      first_line.substr(prefix.size()));
+            ++checked;
+        }
+    }
+    EXPECT_GE(checked, 5);
 }
 
 }  // namespace

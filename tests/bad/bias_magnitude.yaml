@@ -1,0 +1,14 @@
+# expect: 14:64: error: bias has a non-positive magnitude (0 A)
+name: bad_inverse
+parameters: {g0: 1.0e-3, A: 1.0e-4, N: 100}
+dofs: [x]
+pole_defaults: {area: A, turns: N}
+poles:
+  - {gap: g0 - x}
+  - {gap: g0 - x}
+  - {gap: g0 + x}
+  - {gap: g0 + x}
+circuits: [[1, 2], [3, 4]]
+coils:
+  sets: [[1, -2], [3, -4]]
+inverse: {kind: power_optimal, bias: {scheme: NNSS, magnitude: 0}, force_max: 10}

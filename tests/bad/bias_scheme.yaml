@@ -1,0 +1,14 @@
+# expect: 14:47: error: expected 'NSNS', 'NNSS' or 'linearization' for 'scheme', got 'NSSN'
+name: bad_inverse
+parameters: {g0: 1.0e-3, A: 1.0e-4, N: 100}
+dofs: [x]
+pole_defaults: {area: A, turns: N}
+poles:
+  - {gap: g0 - x}
+  - {gap: g0 - x}
+  - {gap: g0 + x}
+  - {gap: g0 + x}
+circuits: [[1, 2], [3, 4]]
+coils:
+  sets: [[1, -2], [3, -4]]
+inverse: {kind: power_optimal, bias: {scheme: NSSN, magnitude: 1}, force_max: 10}
