@@ -283,10 +283,35 @@ RayNodes integrate(const PowerOptimalProblem& p, const VectorXd& start_force, co
             }
         }
         OptimalPoint point = newton_correct(p, start_force + target * direction, state.head(s), state.tail(k));
-        // A fold stepped over between nodes shows as a change of sign of det J.
-        const double det = kkt_matrix(p, point.currents, point.multipliers).partialPivLu().determinant();
-        if ((det > 0 ? 1.0 : -1.0) != det_sign0) {
-            out.fold = Fold{target, direction};
+        // A singular point stepped over between nodes (the ODE need not blow up
+        // there: a bifurcation can leave the branch smooth) shows as a change
+        // of sign of det J. Bisection between the nodes locates it.
+        const auto det_sign = [&](const OptimalPoint& at) {
+            return kkt_matrix(p, at.currents, at.multipliers).partialPivLu().determinant() > 0 ? 1.0 : -1.0;
+        };
+        if (det_sign(point) != det_sign0) {
+            double lo = out.nodes.empty() ? 0.0 : magnitudes[out.nodes.size() - 1], hi = target;
+            OptimalPoint below = out.nodes.empty()
+                                     ? OptimalPoint{start_force, start_currents, start_multipliers, 0}
+                                     : out.nodes.back();
+            while (hi - lo > 1e-10 * hi) {
+                const double mid = 0.5 * (lo + hi);
+                try {
+                    const VectorXd dz = sensitivity(p, below, direction);
+                    const OptimalPoint at = newton_correct(p, start_force + mid * direction,
+                                                           below.currents + (mid - lo) * dz.head(s),
+                                                           below.multipliers + (mid - lo) * dz.tail(k));
+                    if (det_sign(at) == det_sign0) {
+                        lo = mid;
+                        below = at;
+                    } else {
+                        hi = mid;
+                    }
+                } catch (const PowerOptimalError&) {
+                    hi = mid;  // singular to working precision: at the fold
+                }
+            }
+            out.fold = Fold{0.5 * (lo + hi), direction};
             return out;
         }
         out.nodes.push_back(std::move(point));

@@ -299,6 +299,37 @@ TEST(PowerOptimalEightPole, SaturationForceFoundByBisection) {
     EXPECT_LT(sat->magnitude, *c.power_optimal->linearization_capacity);
 }
 
+TEST(PowerOptimalFold, SingularKktIsReportedWhereItHappens) {
+    // f = i1² − i2² + 2 i3², Q = I, i_o = (1, 1, 0): on the traced branch
+    // i3 = 0, i1 = 1/(1+λ), i2 = 1/(1−λ), and Q + λY = diag(1+λ, 1−λ, 1+2λ)
+    // turns singular at λ = −1/2, i.e. f = 4 − 4/9 = 32/9: a bifurcation the
+    // ODE itself runs through smoothly, so only det J tells.
+    PowerOptimalProblem p;
+    MatrixXd y = MatrixXd::Zero(3, 3);
+    y.diagonal() << 1, -1, 2;
+    p.Y = {y};
+    p.Q = MatrixXd::Identity(3, 3);
+    p.bias = VectorXd(3);
+    p.bias << 1, 1, 0;
+    p.force_names = {"f"};
+    check_bias(p);
+    VectorXd up(1);
+    up << 1.0;
+    const RayNodes ray = trace_ray(p, up, {0.0, 1.0, 2.0, 3.0, 4.0, 5.0});
+    ASSERT_TRUE(ray.fold);
+    EXPECT_NEAR(ray.fold->magnitude, 32.0 / 9.0, 1e-7);
+    EXPECT_EQ(ray.nodes.size(), 4U);  // 0..3 are before it; nothing past it is returned
+    // And the table builder refuses to go past it, naming the force.
+    try {
+        (void)build_table(p, 5.0, 0, 6);
+        FAIL() << "built a table through a fold";
+    } catch (const PowerOptimalError& e) {
+        EXPECT_NE(std::string(e.what()).find("3.55556"), std::string::npos) << e.what();
+    }
+    // Below it the same problem tabulates.
+    EXPECT_NO_THROW((void)build_table(p, 3.5, 0, 6));
+}
+
 TEST(PowerOptimalBias, ForceAtZeroIsRejected) {
     auto p = one_dof(0.1);
     p.bias << 0.1, 0.05;  // i_o'Y i_o ≠ 0 (eq 10)
