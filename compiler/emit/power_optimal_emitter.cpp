@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <optional>
+#include <vector>
+
 #include "ambc_version.hpp"
 #include "emit/cxx_codegen.hpp"
 #include "emit/template_renderer.hpp"
@@ -28,15 +31,36 @@ std::string braced_matrix(const Eigen::MatrixXd& m) {
 }
 
 // One line per node vector keeps the table readable and diffs local.
-std::string braced_table(const solve::PowerOptimalTable& t) {
+std::string braced_table(const std::vector<double>& values, std::size_t width) {
     std::string s = "{{\n";
-    const auto sets = static_cast<std::size_t>(t.set_count);
-    for (std::size_t i = 0; i < t.values.size(); i += sets) {
+    for (std::size_t i = 0; i < values.size(); i += width) {
         s += "    ";
-        for (std::size_t c = 0; c < sets; ++c) s += literal(t.values[i + c]) + (i + c + 1 < t.values.size() ? ", " : "");
+        for (std::size_t c = 0; c < width; ++c) s += literal(values[i + c]) + (i + c + 1 < values.size() ? ", " : "");
         s += "\n";
     }
     return s + "}}";
+}
+
+// The table in the base header's currents î = P i, when i = R î recovers
+// every node exactly (R = S⁺K: no flux-free component in the optimal
+// currents). Then currents_optimal() is interpolation alone and the
+// set currents cost the product; otherwise the other way round.
+std::optional<std::vector<double>> independent_table(const model::MagneticModel& model,
+                                                     const solve::PowerOptimalSolution& solution,
+                                                     Eigen::MatrixXd& set_from_independent) {
+    const auto& t = solution.table;
+    const Eigen::MatrixXd s = solve::set_to_pole_matrix(model);
+    set_from_independent = s.completeOrthogonalDecomposition().solve(solve::to_double(model.coils.K, {}));
+    const Eigen::MatrixXd& p = solution.independent_from_set;
+    std::vector<double> out;
+    const auto sets = static_cast<std::size_t>(t.set_count);
+    for (std::size_t i = 0; i < t.values.size(); i += sets) {
+        const Eigen::Map<const Eigen::VectorXd> v(t.values.data() + i, t.set_count);
+        const Eigen::VectorXd hat = p * v;
+        if ((set_from_independent * hat - v).norm() > 1e-12 * std::max(1.0, v.norm())) return std::nullopt;
+        for (Eigen::Index c = 0; c < hat.size(); ++c) out.push_back(hat(c));
+    }
+    return out;
 }
 
 std::string number(double v) { return fmt::format("{:.6g}", v); }
@@ -84,7 +108,7 @@ GeneratedFile emit_power_optimal_header(const model::MagneticModel& model, const
     context.set("force_unit", unit);
     if (polar) {
         context.set("layout_text",
-                    fmt::format("polar, {} directions x {} magnitudes 0..{} {}, bicubic Hermite in (|f|, angle)", t.angles,
+                    fmt::format("polar, {} directions x {} magnitudes 0..{} {}, bicubic Hermite in (|f|, diamond angle)", t.angles,
                                 t.magnitudes, number(t.force_max), unit));
         context.set("clamp_text", ", direction kept");
     } else {
@@ -100,9 +124,16 @@ GeneratedFile emit_power_optimal_header(const model::MagneticModel& model, const
     context.set("force_max", literal(t.force_max));
     context.set("step", literal(h));
     context.set("bias", braced(p.bias));
-    context.set("independent_from_set", braced_matrix(solution.independent_from_set));
-    context.set("value_count", std::to_string(t.values.size()));
-    context.set("table", braced_table(t));
+    Eigen::MatrixXd set_from_independent;
+    const auto hat = independent_table(model, solution, set_from_independent);
+    context.set("stores_independent", data(hat.has_value()));
+    context.set("stores_sets", data(!hat.has_value()));
+    context.set("independent_from_set", braced_matrix(solution.independent_from_set.transpose()));
+    context.set("set_from_independent", braced_matrix(set_from_independent.transpose()));
+    const std::size_t width = hat ? model.coil_count : static_cast<std::size_t>(t.set_count);
+    const std::vector<double>& values = hat ? *hat : t.values;
+    context.set("value_count", std::to_string(values.size()));
+    context.set("table", braced_table(values, width));
     return {a.name + "/" + a.name + "_power_optimal.hpp", render_template("power_optimal.hpp.mustache", context)};
 }
 

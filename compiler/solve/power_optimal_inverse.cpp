@@ -64,6 +64,20 @@ VectorXd scheme_bias(const model::MagneticModel& model) {
 
 }  // namespace
 
+double diamond_angle(double y, double x) {
+    // Quadrant q plus the share of |x|+|y| on the far axis: continuous, one division.
+    if (x == 0 && y == 0) return 0;
+    if (y >= 0) return x >= 0 ? y / (x + y) : 1 + -x / (-x + y);
+    return x < 0 ? 2 + -y / (-x - y) : 3 + x / (x - y);
+}
+
+double angle_of_diamond(double diamond, double* dtheta_ddiamond) {
+    const double q = std::floor(diamond);
+    const double d = diamond - q;
+    if (dtheta_ddiamond) *dtheta_ddiamond = 1.0 / (d * d + (1 - d) * (1 - d));
+    return q * std::numbers::pi / 2 + std::atan2(d, 1 - d);
+}
+
 MatrixXd set_to_pole_matrix(const model::MagneticModel& model) {
     const auto& alive = model.coils.alive_sets;
     MatrixXd s = MatrixXd::Zero(static_cast<Eigen::Index>(model.pole_count), static_cast<Eigen::Index>(alive.size()));
@@ -219,10 +233,13 @@ PowerOptimalTable build_table(const PowerOptimalProblem& p, double force_max, in
     }
     if (k != 2) throw PowerOptimalError("power-optimal tables are laid out for one or two force dofs; this actuator has " + std::to_string(k));
 
+    if (angles % 4 != 0) throw PowerOptimalError("a two-dof table needs a number of angles divisible by 4 (one cell never spans two quadrants)");
     table.angles = angles;
-    const double dtheta = two_pi / angles;
+    const double ddiamond = 4.0 / angles;
     for (int a = 0; a < angles; ++a) {
-        const double theta = a * dtheta;
+        double dtheta_ddiamond = 0;
+        const double theta = angle_of_diamond(a * ddiamond, &dtheta_ddiamond);
+        const double dtheta = ddiamond * dtheta_ddiamond;  // one cell's θ-derivative scale at this node
         VectorXd u(2), normal(2);
         u << std::cos(theta), std::sin(theta);
         normal << -std::sin(theta), std::cos(theta);
@@ -260,10 +277,8 @@ VectorXd interpolate_table(const PowerOptimalTable& t, const VectorXd& force) {
         return w.h00 * at(m0, 0, 2) + w.h10 * at(m0, 1, 2) + w.h01 * at(m0 + 1, 0, 2) + w.h11 * at(m0 + 1, 1, 2);
     }
     double magnitude = std::hypot(force(0), force(1));
-    double theta = std::atan2(force(1), force(0));
-    if (theta < 0) theta += two_pi;
     magnitude = std::min(magnitude, t.force_max);
-    const double u = theta / (two_pi / t.angles);
+    const double u = diamond_angle(force(1), force(0)) * (t.angles / 4.0);
     const int a = std::min(static_cast<int>(u), t.angles - 1);
     const int a1 = (a + 1) % t.angles;
     const double v = magnitude / h;
@@ -355,7 +370,7 @@ PowerOptimalSolution solve_power_optimal(const model::MagneticModel& model, cons
             angle_of = {0.0, std::numbers::pi};
         } else {
             for (int a = 0; a < spec.angles; ++a) {
-                const double theta = a * two_pi / spec.angles;
+                const double theta = angle_of_diamond(a * 4.0 / spec.angles, nullptr);
                 VectorXd u(2);
                 u << std::cos(theta), std::sin(theta);
                 directions.push_back(u);

@@ -31,11 +31,14 @@ PowerOptimalProblem power_optimal_problem(const model::MagneticModel& model, con
 FluxMap flux_map(const model::MagneticModel& model, const NominalModel& nominal);
 
 // Table layout, shared by the emitter and the tests.
-//  Two dofs: a polar grid. Angle a = 0..A−1 at θ_a = 2πa/A, magnitude
+//  Two dofs: a polar grid, uniform in the diamond angle D ∈ [0, 4) (quadrant
+//  plus |y|/(|x|+|y|) or its mirror: one division at run time instead of
+//  atan2). Angle a = 0..A−1 at D_a = 4a/A (A divisible by 4, so no cell
+//  spans two quadrants and θ(D) is smooth in every cell), magnitude
 //  m = 0..M−1 at s_m = m·h, h = force_max/(M−1). Node (a, m) holds four
 //  vectors of set currents, each scaled to amperes per cell:
-//  i, h·∂i/∂s, Δθ·∂i/∂θ, h·Δθ·∂²i/∂s∂θ (Δθ = 2π/A): the data of bicubic
-//  Hermite interpolation, exact derivatives from the KKT system.
+//  i, h·∂i/∂s, ΔD·∂i/∂D, h·ΔD·∂²i/∂s∂D (ΔD = 4/A, ∂/∂D = dθ/dD·∂/∂θ): the
+//  data of bicubic Hermite interpolation, exact derivatives from the KKT system.
 //  One dof: a line. Node m = 0..2M−2 at f_m = −force_max + m·h holds
 //  i and h·di/df.
 struct PowerOptimalTable {
@@ -47,6 +50,10 @@ struct PowerOptimalTable {
     std::vector<double> values;  // flattened as described above, sets fastest
     double max_residual = 0;     // worst relative residual of eq 14 over the nodes
 };
+
+// D(y, x) in [0, 4) and its inverse θ(D) (with dθ/dD when asked).
+double diamond_angle(double y, double x);
+double angle_of_diamond(double diamond, double* dtheta_ddiamond);
 
 PowerOptimalTable build_table(const PowerOptimalProblem& problem, double force_max, int angles, int magnitudes);
 

@@ -135,19 +135,35 @@ TEST(PowerOptimalOneDof, HorseshoeSpecScalesToEq18) {
 TEST(PowerOptimalEightPole, EveryLegHasTheSameMapUpToRotation) {
     // Rotating the force by 45° moves leg p's currents to leg p+1 with the
     // bias sign flipped (NSNS → SNSN, and i → −i maps optima to optima).
+    const auto& p = radial8_power().power_optimal->problem;
+    const std::vector<double> magnitudes = {0.0, 50.0, 170.0, 333.0, 400.0};
+    for (double theta : {0.0, 0.2, 0.9, 2.5, 4.4}) {
+        VectorXd u(2), turned(2);
+        u << std::cos(theta), std::sin(theta);
+        turned << std::cos(theta + std::numbers::pi / 4), std::sin(theta + std::numbers::pi / 4);
+        const RayNodes a = trace_ray(p, u, magnitudes), b = trace_ray(p, turned, magnitudes);
+        ASSERT_FALSE(a.fold || b.fold);
+        for (std::size_t m = 0; m < magnitudes.size(); ++m)
+            for (int leg = 0; leg < 8; ++leg)
+                EXPECT_NEAR(b.nodes[m].currents((leg + 1) % 8), -a.nodes[m].currents(leg),
+                            1e-10 * a.nodes[m].currents.norm())
+                    << theta << " " << magnitudes[m] << " " << leg;
+    }
+    // The table holds the same symmetry node for node under 90° turns (a
+    // quarter of the diamond angle): leg p → p+2, same sign.
     const auto& t = radial8_power().power_optimal->table;
-    ASSERT_EQ(t.angles % 8, 0);
-    const int shift = t.angles / 8;
+    const int quarter = t.angles / 4;
     double scale = 0;
     for (double v : t.values) scale = std::max(scale, std::abs(v));
     for (int a = 0; a < t.angles; ++a)
         for (int m = 0; m < t.magnitudes; ++m)
-            for (int leg = 0; leg < 8; ++leg) {
-                const auto at = [&](int angle, int pole) {
-                    return t.values[static_cast<std::size_t>(((angle % t.angles) * t.magnitudes + m) * 4 * 8 + pole)];
-                };
-                EXPECT_NEAR(at(a + shift, (leg + 1) % 8), -at(a, leg), 1e-9 * scale) << a << " " << m << " " << leg;
-            }
+            for (int d = 0; d < 4; ++d)
+                for (int leg = 0; leg < 8; ++leg) {
+                    const auto at = [&](int angle, int pole) {
+                        return t.values[static_cast<std::size_t>((((angle % t.angles) * t.magnitudes + m) * 4 + d) * 8 + pole)];
+                    };
+                    EXPECT_NEAR(at(a + quarter, (leg + 2) % 8), at(a, leg), 1e-9 * scale) << a << " " << m << " " << d;
+                }
 }
 
 TEST(PowerOptimalEightPole, FacingLegGrowsLikeRootForceOppositeLegGoesToZero) {

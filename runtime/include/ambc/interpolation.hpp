@@ -3,8 +3,8 @@
 //
 // Layouts (the compiler writes them; solve/power_optimal_inverse.hpp):
 //  line:  node m at x_m = x_min + m·h holds  v, h·dv/dx            (2 vectors)
-//  polar: node (a, m) at θ_a = 2πa/A, s_m = m·h holds
-//         v, h·∂v/∂s, Δθ·∂v/∂θ, h·Δθ·∂²v/∂s∂θ                      (4 vectors)
+//  polar: node (a, m) at diamond angle D_a = 4a/A, s_m = m·h holds
+//         v, h·∂v/∂s, ΔD·∂v/∂D, h·ΔD·∂²v/∂s∂D                      (4 vectors)
 // Derivatives are stored pre-scaled to one cell, so the interpolant is a
 // sum of table entries times Hermite weights and nothing else.
 #pragma once
@@ -27,6 +27,21 @@ constexpr HermiteWeights<T> hermite_weights(T t) noexcept {
     const T t2 = t * t;
     const T t3 = t2 * t;
     return {T(2) * t3 - T(3) * t2 + T(1), t3 - T(2) * t2 + t, T(3) * t2 - T(2) * t3, t3 - t2};
+}
+
+// The diamond angle of (x, y): quadrant number plus the far axis's share of
+// |x| + |y|, in [0, 4); continuous and monotone in the angle, one division.
+template <typename T>
+constexpr T diamond_angle(T y, T x) noexcept {
+    if (y >= T(0)) {
+        if (x >= T(0)) {
+            const T sum = x + y;
+            return sum > T(0) ? y / sum : T(0);
+        }
+        return T(1) - x / (y - x);
+    }
+    if (x < T(0)) return T(2) - y / (-x - y);
+    return T(3) + x / (x - y);
 }
 
 template <typename T, std::size_t N>
@@ -56,16 +71,14 @@ constexpr std::array<T, Sets> hermite_line(const std::array<T, Nodes * 2 * Sets>
 }
 
 // (f1, f2) in polar form: magnitude clamped to s_max = (Magnitudes−1)·h,
-// direction kept. Bicubic Hermite in (s, θ), periodic in θ.
+// direction kept. Bicubic Hermite in (s, D), periodic in D.
 template <typename T, std::size_t Sets, std::size_t Angles, std::size_t Magnitudes>
 inline std::array<T, Sets> hermite_polar(const std::array<T, Angles * Magnitudes * 4 * Sets>& table, T step, T f1,
                                          T f2) noexcept {
     static_assert(Angles >= 2 && Magnitudes >= 2, "a polar table needs two angles and two magnitudes");
-    constexpr T two_pi = T(6.283185307179586476925286766559);
-    constexpr T cells_per_radian = T(Angles) / two_pi;
-    T theta = std::atan2(f2, f1);
-    if (theta < T(0)) theta += two_pi;
-    T u = theta * cells_per_radian;
+    static_assert(Angles % 4 == 0, "a polar table's cells never span two quadrants");
+    constexpr T cells_per_quadrant = T(Angles / 4);
+    T u = detail::diamond_angle(f2, f1) * cells_per_quadrant;
     if (!(u > T(0))) u = T(0);
     std::size_t a = static_cast<std::size_t>(u);
     if (a > Angles - 1) a = Angles - 1;
@@ -92,6 +105,18 @@ inline std::array<T, Sets> hermite_polar(const std::array<T, Angles * Magnitudes
     corner(a1, m, wr.value0, wr.slope0, wt.value1, wt.slope1);
     corner(a1, m + 1, wr.value1, wr.slope1, wt.value1, wt.slope1);
     return out;
+}
+
+// y = Σ_c x[c]·columns[c]: a matrix product from the matrix's columns, each
+// output summed in its own lane (no reduction chain per row, so it
+// vectorises across outputs).
+template <typename T, std::size_t Rows, std::size_t Cols>
+constexpr std::array<T, Rows> combine_columns(const std::array<std::array<T, Rows>, Cols>& columns,
+                                              const std::array<T, Cols>& x) noexcept {
+    std::array<T, Rows> y{};
+    for (std::size_t c = 0; c < Cols; ++c)
+        for (std::size_t r = 0; r < Rows; ++r) y[r] += columns[c][r] * x[c];
+    return y;
 }
 
 }  // namespace ambc
