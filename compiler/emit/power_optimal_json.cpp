@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "solve/direct_minimisation.hpp"
 #include "solve/power_optimal_inverse.hpp"
 
 namespace ambc::emit {
@@ -58,6 +59,34 @@ json power_optimal_json(const model::MagneticModel& model, const solve::NominalM
         power.push_back(row);
     }
     out["power"] = power;
+
+    // The independent check (a direct minimisation, not the continuation) at
+    // table nodes spread over the range: worst relative difference.
+    {
+        const auto& t = solution.table;
+        const auto sets = static_cast<std::size_t>(t.set_count);
+        const std::size_t per_node = t.dof_count == 2 ? 4 : 2;
+        const std::size_t node_count = t.values.size() / (sets * per_node);
+        const std::size_t stride = std::max<std::size_t>(1, node_count / 16);
+        double worst = 0;
+        int checked = 0;
+        const double h = t.force_max / (t.magnitudes - 1);
+        for (std::size_t node = 0; node < node_count; node += stride) {
+            Eigen::VectorXd force(t.dof_count);
+            if (t.dof_count == 2) {
+                const auto a = static_cast<int>(node) / t.magnitudes, m = static_cast<int>(node) % t.magnitudes;
+                const double theta = solve::angle_of_diamond(a * 4.0 / t.angles, nullptr);
+                force << m * h * std::cos(theta), m * h * std::sin(theta);
+            } else {
+                force << -t.force_max + static_cast<double>(node) * h;
+            }
+            const Eigen::Map<const Eigen::VectorXd> stored(t.values.data() + node * per_node * sets, t.set_count);
+            const auto direct = solve::direct_minimise(solution.problem, force);
+            worst = std::max(worst, (direct.currents - stored).norm() / stored.norm());
+            ++checked;
+        }
+        out["direct_minimisation_check"] = {{"nodes", checked}, {"max_relative_difference", worst}};
+    }
 
     if (!solution.saturation.empty()) {
         json directions = json::array();

@@ -221,6 +221,41 @@ TEST(PowerOptimalEightPole, DirectMinimisationAgreesWithTheTable) {
         }
 }
 
+TEST(PowerOptimalEightPole, DirectMinimisationAgreesWithTableNodes) {
+    // The stored nodes themselves, read from the table, against the direct minimiser.
+    const auto& solution = *radial8_power().power_optimal;
+    const auto& t = solution.table;
+    for (int a : {0, 5, 11, 17, 23})
+        for (int m : {1, 4, 9}) {
+            const double theta = angle_of_diamond(a * 4.0 / t.angles, nullptr);
+            const double s = t.force_max * m / (t.magnitudes - 1);
+            VectorXd f(2);
+            f << s * std::cos(theta), s * std::sin(theta);
+            const VectorXd node = Eigen::Map<const VectorXd>(
+                t.values.data() + static_cast<std::size_t>((a * t.magnitudes + m) * 4 * 8), 8);
+            const DirectResult direct = direct_minimise(solution.problem, f);
+            EXPECT_LE((direct.currents - node).norm(), 1e-6 * node.norm()) << a << " " << m;
+        }
+}
+
+TEST(PowerOptimalOneDof, WeightedCostMatchesItsClosedForm) {
+    // Q = diag(1, 2): eq 22 becomes (i1 − c) + λ i1 = 0, 2(i2 − c) − λ i2 = 0,
+    // so i1 = c/(1+λ), i2 = 2c/(2−λ); f = i1² − i2² decreases in λ on (−1, 2).
+    const double c = 0.2;
+    auto p = one_dof(c);
+    p.Q(1, 1) = 2;
+    const auto table = build_table(p, 1.0, 0, 11);
+    for (int m = 0; m < 21; ++m) {
+        const double f = -1.0 + m * 0.1;
+        double lo = -1 + 1e-15, hi = 2 - 1e-15;
+        const auto force = [&](double l) { return c * c / ((1 + l) * (1 + l)) - 4 * c * c / ((2 - l) * (2 - l)); };
+        for (int it = 0; it < 200; ++it) (force(0.5 * (lo + hi)) > f ? lo : hi) = 0.5 * (lo + hi);
+        const double l = 0.5 * (lo + hi);
+        EXPECT_NEAR(table.values[static_cast<std::size_t>(m * 4)], c / (1 + l), 1e-10) << f;
+        EXPECT_NEAR(table.values[static_cast<std::size_t>(m * 4 + 1)], 2 * c / (2 - l), 1e-10) << f;
+    }
+}
+
 TEST(PowerOptimalEightPole, TableMeetsTheForceAccuracyEverywhere) {
     // Force of the interpolated currents within 0.1% of force_max, on a grid
     // far finer than the table's, through the model's force (F_j = i'Y_j i).
