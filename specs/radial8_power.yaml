@@ -31,3 +31,4 @@ inverse:
   force_max: 400       # N: below the power-optimal map's saturation (412 N towards a pole)
   angles: 24
   magnitudes: 10
+  flux_limited: true   # also trace |B| <= B_sat past saturation to the capacity (report)

@@ -97,10 +97,23 @@ json power_optimal_json(const model::MagneticModel& model, const solve::NominalM
                                   {"power_optimal", optional_number(sat.power_optimal)},
                                   {"power_optimal_limit", sat.power_optimal ? json(sat.power_optimal_limit) : json(nullptr)},
                                   {"bias_linearization", optional_number(sat.bias_linearization)}});
+            if (spec.flux_limited) {
+                json& row = directions.back();
+                row["flux_limited_capacity"] = optional_number(sat.flux_limited_capacity);
+                row["flux_limited_active_at_capacity"] = sat.flux_limited_active;
+                row["flux_limited_cost_A2_at_bias_linearization_reach"] =
+                    optional_number(sat.flux_limited_cost_at_linearization_reach);
+                row["bias_linearization_cost_A2_at_its_reach"] = optional_number(sat.linearization_cost_at_its_reach);
+            }
             if (sat.power_optimal) optimal_capacity = std::min(optimal_capacity, *sat.power_optimal);
             else optimal_within = false;
         }
+        std::optional<double> flux_limited_capacity;
+        for (const auto& sat : solution.saturation)
+            if (sat.flux_limited_capacity)
+                flux_limited_capacity = std::min(flux_limited_capacity.value_or(*sat.flux_limited_capacity), *sat.flux_limited_capacity);
         out["saturation"] = {
+            {"flux_limited_capacity", optional_number(flux_limited_capacity)},
             {"note", "force magnitude at which any pole, back-iron or journal flux first reaches B_sat, per table direction"},
             {"power_optimal_capacity", std::isfinite(optimal_capacity) ? json(optimal_capacity) : json(nullptr)},
             {"power_optimal_saturates_within_force_max", optimal_within},

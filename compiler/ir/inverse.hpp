@@ -36,6 +36,9 @@ struct PowerOptimalInverse {
     GiNaC::ex force_max;      // [N] (N·m for a rotation dof): table radius
     int angles = 24;          // table directions (two-dof actuators)
     int magnitudes = 10;      // table nodes from 0 to force_max along each direction
+    // Beyond the paper: also trace the map with |B| ≤ B_sat held as active
+    // constraints past saturation, to the bearing's capacity (report only).
+    bool flux_limited = false;
     SourceLocation where;
     SourceLocation bias_where;
 };

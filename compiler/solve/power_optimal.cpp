@@ -6,6 +6,7 @@
 #include <sundials/sundials_context.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -352,6 +353,157 @@ std::optional<SaturationPoint> saturation_along(const PowerOptimalProblem& p, co
         return SaturationPoint{hi, flux.names[static_cast<std::size_t>(row)]};
     }
     return std::nullopt;
+}
+
+}  // namespace ambc::solve
+
+namespace ambc::solve {
+
+namespace {
+
+struct Active {
+    Eigen::Index row;
+    double sign;
+};
+
+// z = (i, λ, μ): residual and Jacobian of the constrained conditions.
+void constrained_system(const PowerOptimalProblem& p, const FluxMap& flux, const std::vector<Active>& active,
+                        const VectorXd& force, const VectorXd& z, VectorXd* r, MatrixXd* j) {
+    const Eigen::Index s = p.set_count(), k = p.dof_count(), a = static_cast<Eigen::Index>(active.size());
+    const VectorXd i = z.head(s), lambda = z.segment(s, k), mu = z.tail(a);
+    if (r) {
+        r->resize(s + k + a);
+        VectorXd stationarity = p.Q * (i - p.bias);
+        for (Eigen::Index d = 0; d < k; ++d) {
+            const auto& y = p.Y[static_cast<std::size_t>(d)];
+            stationarity += lambda(d) * (y * i);
+            (*r)(s + d) = i.dot(y * i) - force(d);
+        }
+        for (Eigen::Index c = 0; c < a; ++c) {
+            const auto row = flux.per_current.row(active[static_cast<std::size_t>(c)].row);
+            stationarity += mu(c) * row.transpose();
+            (*r)(s + k + c) = row.dot(i) - active[static_cast<std::size_t>(c)].sign * flux.saturation;
+        }
+        r->head(s) = stationarity;
+    }
+    if (j) {
+        *j = MatrixXd::Zero(s + k + a, s + k + a);
+        j->topLeftCorner(s + k, s + k) = kkt_matrix(p, i, lambda);
+        for (Eigen::Index c = 0; c < a; ++c) {
+            const auto row = flux.per_current.row(active[static_cast<std::size_t>(c)].row);
+            j->block(0, s + k + c, s, 1) = row.transpose();
+            j->block(s + k + c, 0, 1, s) = row;
+        }
+    }
+}
+
+// Newton on the constrained conditions; false when it fails (singular or no convergence).
+bool constrained_newton(const PowerOptimalProblem& p, const FluxMap& flux, const std::vector<Active>& active,
+                        const VectorXd& force, VectorXd& z) {
+    const Eigen::Index s = p.set_count();
+    const double scale = std::max(force.norm(), y_norm(p) * std::max(z.head(s).squaredNorm(), p.bias.squaredNorm()));
+    for (int it = 0; it < 40; ++it) {
+        VectorXd r;
+        MatrixXd j;
+        constrained_system(p, flux, active, force, z, &r, &j);
+        if (equilibrated_rcond(j) < fold_rcond) return false;
+        z -= j.partialPivLu().solve(r);
+        constrained_system(p, flux, active, force, z, &r, nullptr);
+        if (r.lpNorm<Eigen::Infinity>() < 1e-12 * scale) return true;
+    }
+    return false;
+}
+
+}  // namespace
+
+FluxLimitedRay trace_flux_limited(const PowerOptimalProblem& p, const FluxMap& flux, const VectorXd& direction,
+                                  double force_limit, int steps) {
+    const Eigen::Index s = p.set_count(), k = p.dof_count();
+    FluxLimitedRay out;
+    std::vector<Active> active;
+    VectorXd z(s + k);
+    z << p.bias, VectorXd::Zero(k);
+    double at = 0;
+    const double step = force_limit / steps;
+    const auto ratio = [&](const VectorXd& i) { return (flux.per_current * i).cwiseAbs().maxCoeff() / flux.saturation; };
+    const auto record = [&](double magnitude) {
+        out.magnitudes.push_back(magnitude);
+        out.currents.push_back(z.head(s));
+        out.max_flux_ratio = std::max(out.max_flux_ratio, ratio(z.head(s)));
+    };
+    record(0);
+    // Attempts one step of length ds from the current point with the current active set.
+    const auto advance = [&](double ds, VectorXd& next) {
+        MatrixXd j;
+        constrained_system(p, flux, active, at * direction, z, nullptr, &j);
+        if (equilibrated_rcond(j) < fold_rcond) return false;
+        VectorXd rhs = VectorXd::Zero(z.size());
+        rhs.segment(s, k) = direction;
+        next = z + ds * j.partialPivLu().solve(rhs);
+        return constrained_newton(p, flux, active, (at + ds) * direction, next);
+    };
+    while (at < force_limit - 1e-12 * force_limit) {
+        double ds = std::min(step, force_limit - at);
+        VectorXd next;
+        bool ok = advance(ds, next);
+        // Shorter steps near the end of the branch, down to a relative 1e-9.
+        while (!ok && ds > 1e-9 * force_limit) {
+            ds *= 0.5;
+            ok = advance(ds, next);
+        }
+        if (!ok) break;
+        const VectorXd b = flux.per_current * next.head(s);
+        Eigen::Index worst = 0;
+        const double over = b.cwiseAbs().maxCoeff(&worst) / flux.saturation;
+        const bool already = std::any_of(active.begin(), active.end(), [&](const Active& a) { return a.row == worst; });
+        if (over > 1 + 1e-12 && !already) {
+            // A new row reaches B_sat inside this step: bisect to where, then hold it there.
+            double lo = 0, hi = ds;
+            VectorXd below = z;
+            for (int it = 0; it < 60 && hi - lo > 1e-13 * force_limit; ++it) {
+                const double mid = 0.5 * (lo + hi);
+                VectorXd trial;
+                if (!advance(mid, trial)) {
+                    hi = mid;
+                    continue;
+                }
+                if ((flux.per_current * trial.head(s)).cwiseAbs().maxCoeff() / flux.saturation > 1) hi = mid;
+                else {
+                    lo = mid;
+                    below = trial;
+                }
+            }
+            at += lo;
+            z = below;
+            active.push_back({worst, b(worst) > 0 ? 1.0 : -1.0});
+            VectorXd extended(z.size() + 1);
+            extended << z, 0.0;
+            z = extended;
+            if (!constrained_newton(p, flux, active, at * direction, z)) break;
+            continue;
+        }
+        at += ds;
+        z = next;
+        // Release a held row whose multiplier says it would rather leave B_sat.
+        // (Stationarity reads Q(i − i_o) + … + μ_r Φ_r = 0, and σ_r Φ_r i ≤ B_sat
+        // needs μ_r σ_r ≥ 0.)
+        const double mu_scale = p.Q.lpNorm<Eigen::Infinity>() * z.head(s).norm();
+        for (std::size_t c = 0; c < active.size(); ++c) {
+            const double mu = z(s + k + static_cast<Eigen::Index>(c));
+            const double row_norm = flux.per_current.row(active[c].row).norm();
+            if (mu * active[c].sign < -1e-10 * mu_scale / row_norm) {
+                active.erase(active.begin() + static_cast<long>(c));
+                VectorXd reduced(z.size() - 1);
+                reduced << z.head(s + k + static_cast<Eigen::Index>(c)), z.tail(z.size() - s - k - static_cast<Eigen::Index>(c) - 1);
+                z = reduced;
+                break;
+            }
+        }
+        record(at);
+    }
+    out.capacity = at;
+    for (const auto& a : active) out.active_at_end.push_back(flux.names[static_cast<std::size_t>(a.row)]);
+    return out;
 }
 
 }  // namespace ambc::solve

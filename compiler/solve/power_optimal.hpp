@@ -124,3 +124,25 @@ std::optional<SaturationPoint> saturation_along(const PowerOptimalProblem& probl
                                                 const std::vector<double>& magnitudes);
 
 }  // namespace ambc::solve
+
+namespace ambc::solve {
+
+// Beyond the paper: the power-optimal map with the flux limits |B_r| ≤ B_sat
+// (every pole and iron segment of the flux map) as inequality constraints.
+// Along a ray the continuation runs as before until a row reaches B_sat, then
+// goes on with that row held at ±B_sat (an equality with its own multiplier),
+// releasing it if its multiplier changes sign, until the constrained KKT
+// matrix turns singular: the largest force this direction reaches within
+// B_sat on this branch. Predictor (the KKT sensitivity) and Newton corrector
+// in small steps, so every point is a KKT point of the constrained problem.
+struct FluxLimitedRay {
+    std::vector<double> magnitudes;           // where points were taken
+    std::vector<Eigen::VectorXd> currents;    // at those magnitudes
+    double capacity = 0;                      // |f| where the continuation stopped
+    std::vector<std::string> active_at_end;   // rows held at B_sat there
+    double max_flux_ratio = 0;                // max |B|/B_sat over all points (≤ 1 + 1e-9)
+};
+FluxLimitedRay trace_flux_limited(const PowerOptimalProblem& problem, const FluxMap& flux,
+                                  const Eigen::VectorXd& direction, double force_limit, int steps);
+
+}  // namespace ambc::solve

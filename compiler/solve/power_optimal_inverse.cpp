@@ -451,6 +451,23 @@ PowerOptimalSolution solve_power_optimal(const model::MagneticModel& model, cons
                     sat.power_optimal_limit = point->which;
                 }
                 if (out.paper) sat.bias_linearization = linearization_reach(directions[d]);
+                if (spec.flux_limited) {
+                    // No force exceeds every pole at B_sat pulling one way: Σ A B_sat²/(2μ0).
+                    double bound = 0;
+                    for (const auto& pole : model.actuator.poles) bound += to_double(pole.area);
+                    bound *= flux.saturation * flux.saturation / (2 * mu0());
+                    const auto ray = trace_flux_limited(out.problem, flux, directions[d], bound, 200);
+                    sat.flux_limited_capacity = ray.capacity;
+                    sat.flux_limited_active = ray.active_at_end;
+                    if (sat.bias_linearization && ray.capacity >= *sat.bias_linearization) {
+                        const auto to_reach =
+                            trace_flux_limited(out.problem, flux, directions[d], *sat.bias_linearization, 100);
+                        const VectorXd& i = to_reach.currents.back();
+                        sat.flux_limited_cost_at_linearization_reach = i.dot(out.problem.Q * i);
+                        const VectorXd b = out.paper->currents(*sat.bias_linearization * directions[d]);
+                        sat.linearization_cost_at_its_reach = b.dot(out.problem.Q * b);
+                    }
+                }
                 out.saturation.push_back(sat);
             }
             if (out.paper) {

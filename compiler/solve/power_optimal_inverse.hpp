@@ -95,6 +95,13 @@ struct DirectionalSaturation {
     std::optional<double> power_optimal;        // nullopt: not within force_max
     std::string power_optimal_limit;            // which pole or iron segment
     std::optional<double> bias_linearization;   // eq 28, when available
+    // Flux-limited mode (spec `flux_limited: true`): the capacity the
+    // constrained continuation reaches, the rows held at B_sat there, and at
+    // eq 28's reach in this direction the two costs i'Qi [A²].
+    std::optional<double> flux_limited_capacity;
+    std::vector<std::string> flux_limited_active;
+    std::optional<double> flux_limited_cost_at_linearization_reach;
+    std::optional<double> linearization_cost_at_its_reach;
 };
 
 struct PowerOptimalSolution {

@@ -35,7 +35,8 @@ const std::vector<std::string> circuit_keys = {"poles", "back_iron", "journal"};
 const std::vector<std::string> coils_keys = {"sets", "failed", "null_space", "resistance"};
 const std::vector<std::string> iron_keys = {"saturation", "back_iron", "journal"};
 const std::vector<std::string> iron_path_keys = {"area", "length"};
-const std::vector<std::string> inverse_keys = {"kind", "bias", "weights", "force_max", "angles", "magnitudes"};
+const std::vector<std::string> inverse_keys = {"kind",   "bias",       "weights",     "force_max",
+                                               "angles", "magnitudes", "flux_limited"};
 const std::vector<std::string> bias_keys = {"scheme", "magnitude"};
 
 bool is_identifier(std::string_view s) {
@@ -1049,6 +1050,20 @@ private:
         if (const Field* f = fields.find("magnitudes")) {
             if (const auto n = read_count(*f, 2, 10000)) inverse.magnitudes = *n;
             else ok = false;
+        }
+        if (const Field* f = fields.find("flux_limited")) {
+            if (const auto text = read_string(*f)) {
+                if (*text == "true") inverse.flux_limited = true;
+                else if (*text == "false") inverse.flux_limited = false;
+                else {
+                    error(location(*f), "expected true or false for 'flux_limited', got '" + *text + "'");
+                    ok = false;
+                }
+            }
+        }
+        if (inverse.flux_limited && !actuator_.iron.saturation) {
+            error(location(*fields.find("flux_limited")), "'flux_limited' needs iron: saturation (B_sat)");
+            ok = false;
         }
         if (ok) actuator_.power_optimal = std::move(inverse);
     }

@@ -381,6 +381,37 @@ TEST(PowerOptimalFold, SingularKktIsReportedWhereItHappens) {
     EXPECT_NO_THROW((void)build_table(p, 3.5, 0, 6));
 }
 
+TEST(PowerOptimalFluxLimited, ReachesTheBearingsCapacityWithinBSat) {
+    // Towards pole 1 the constrained continuation ends with poles 8, 1, 2 at
+    // B_sat (poles 3 and 7, which pull across the force, take the return
+    // flux): F = B_sat² a (1 + 2 cos 45°)/(2 μ0), beyond eq 28's reach.
+    const Compilation& c = radial8_power();
+    const auto& p = c.power_optimal->problem;
+    const FluxMap flux = flux_map(c.model, c.nominal);
+    VectorXd u(2);
+    u << 1.0, 0.0;
+    const auto ray = trace_flux_limited(p, flux, u, 2000.0, 200);
+    const double mu0 = 4e-7 * std::numbers::pi, a = 4.91e-4, bsat = 1.2;
+    EXPECT_NEAR(ray.capacity, bsat * bsat * a * (1 + std::sqrt(2.0)) / (2 * mu0), 1e-6 * ray.capacity);
+    EXPECT_LE(ray.max_flux_ratio, 1 + 1e-9);
+    for (std::size_t n = 0; n < ray.currents.size(); ++n) {
+        const VectorXd& i = ray.currents[n];
+        EXPECT_NEAR(i.dot(p.Y[0] * i), ray.magnitudes[n], 1e-9 * std::max(1.0, ray.magnitudes[n]));
+        EXPECT_NEAR(i.dot(p.Y[1] * i), 0.0, 1e-9 * std::max(1.0, ray.magnitudes[n]));
+    }
+    // Below saturation it is the unconstrained map.
+    const RayNodes plain = trace_ray(p, u, {300.0});
+    const auto short_ray = trace_flux_limited(p, flux, u, 300.0, 30);
+    EXPECT_NEAR((short_ray.currents.back() - plain.nodes.back().currents).norm(), 0, 1e-9);
+    // Every direction of the report: more capacity than eq 28, and less power at eq 28's reach.
+    for (const auto& sat : c.power_optimal->saturation) {
+        ASSERT_TRUE(sat.flux_limited_capacity && sat.bias_linearization);
+        EXPECT_GT(*sat.flux_limited_capacity, *sat.bias_linearization) << sat.angle;
+        ASSERT_TRUE(sat.flux_limited_cost_at_linearization_reach);
+        EXPECT_LT(*sat.flux_limited_cost_at_linearization_reach, *sat.linearization_cost_at_its_reach) << sat.angle;
+    }
+}
+
 TEST(PowerOptimalBias, ForceAtZeroIsRejected) {
     auto p = one_dof(0.1);
     p.bias << 0.1, 0.05;  // i_o'Y i_o ≠ 0 (eq 10)
