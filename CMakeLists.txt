@@ -31,6 +31,8 @@ find_package(fmt REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# CVODE integrates the power-optimal continuation (solve/power_optimal.cpp).
+find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
 
 # The runtime: what generated headers include. Header-only on purpose, so a
 # controller build needs nothing but a C++17 compiler and this include path.
@@ -64,7 +66,8 @@ add_library(ambc_compiler STATIC ${AMBC_COMPILER_SOURCES} ${AMBC_TEMPLATE_SOURCE
 target_include_directories(ambc_compiler PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/compiler
   ${CMAKE_CURRENT_BINARY_DIR}/generated_include)
-target_link_libraries(ambc_compiler PUBLIC PkgConfig::GINAC Eigen3::Eigen fmt::fmt yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(ambc_compiler PUBLIC PkgConfig::GINAC Eigen3::Eigen fmt::fmt yaml-cpp nlohmann_json::nlohmann_json
+  SUNDIALS::cvode SUNDIALS::nvecserial)
 # Identical output on every machine: no fused multiply-add contraction.
 target_compile_options(ambc_compiler PUBLIC -Wall -Wextra -ffp-contract=off)
 # GCC 12 reports -Wrestrict on ordinary `"literal" + std::string` (GCC bug 105329).

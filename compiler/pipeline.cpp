@@ -3,6 +3,7 @@
 #include "emit/dynamics_emitter.hpp"
 #include "emit/bias_emitter.hpp"
 #include "emit/json_report.hpp"
+#include "emit/power_optimal_emitter.hpp"
 #include "spec/spec_reader.hpp"
 
 namespace ambc {
@@ -27,6 +28,7 @@ Compilation compile_spec_file(const std::string& path) {
         if (!problems.empty()) throw SpecError(std::move(problems));
     }
     c.electrical = derive_electrical_stage(c.model);
+    if (c.model.actuator.power_optimal) c.power_optimal = solve::solve_power_optimal(c.model, c.nominal);
     return c;
 }
 
@@ -40,14 +42,18 @@ std::optional<ElectricalStage> derive_electrical_stage(const model::MagneticMode
 }
 
 nlohmann::ordered_json report_json(const Compilation& compilation) {
-    return emit::json_report(compilation.model, compilation.nominal,
-                             compilation.linearization ? &*compilation.linearization : nullptr,
-                             compilation.electrical ? &*compilation.electrical : nullptr);
+    emit::ReportInputs inputs;
+    if (compilation.linearization) inputs.linearization = &*compilation.linearization;
+    if (compilation.electrical) inputs.electrical = &*compilation.electrical;
+    if (compilation.power_optimal) inputs.power_optimal = &*compilation.power_optimal;
+    return emit::json_report(compilation.model, compilation.nominal, inputs);
 }
 
 std::vector<emit::GeneratedFile> generate_files(const Compilation& compilation) {
     std::vector<emit::GeneratedFile> files;
     files.push_back(emit::emit_header(compilation.model, compilation.nominal));
+    if (compilation.power_optimal)
+        files.push_back(emit::emit_power_optimal_header(compilation.model, *compilation.power_optimal));
     const auto& name = compilation.model.actuator.name;
     files.push_back({name + "/" + name + ".json", report_json(compilation).dump(2) + "\n"});
     // The bias header exists only when the base case could be linearized.

@@ -16,6 +16,7 @@
 #include "solve/dynamics.hpp"
 #include "solve/fault_cases.hpp"
 #include "solve/nominal.hpp"
+#include "solve/power_optimal_inverse.hpp"
 
 namespace ambc {
 
@@ -27,6 +28,7 @@ struct Compilation {
     std::optional<ElectricalStage> electrical;
     // Solved when the spec has iron.saturation or asks for a linearization.
     std::optional<solve::LinearizationResult> linearization;
+    std::optional<solve::PowerOptimalSolution> power_optimal;  // when the spec asks for `inverse: power_optimal`
 };
 
 // The electrical stage of a derived model (nullopt without an amplifier).

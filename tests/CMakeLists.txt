@@ -10,7 +10,8 @@ target_compile_definitions(ambc_unit_tests PRIVATE
   AMBC_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 gtest_discover_tests(ambc_unit_tests DISCOVERY_TIMEOUT 60)
 
-set(AMBC_SPECS asymmetric6 radial8 radial8_fail8 radial8_fail678 radial8_alive1235 threedof horseshoe1dof quad4 thrust)
+set(AMBC_SPECS asymmetric6 radial8 radial8_fail8 radial8_fail678 radial8_alive1235 threedof horseshoe1dof quad4 thrust
+  radial8_power horseshoe1dof_power)
 
 # Golden files: a fresh `ambc compile` of every spec, run as its own process
 # (twice, so run-to-run nondeterminism shows), must equal generated/ byte for
@@ -42,9 +43,14 @@ set(AMBC_ROUNDTRIP_HEADERS "")
 set(AMBC_BIAS_SPECS asymmetric6 radial8 radial8_fail8 radial8_fail678 threedof)
 foreach(spec ${AMBC_SPECS})
   set(header ${AMBC_ROUNDTRIP_DIR}/${spec}/${spec}.hpp)
+  # Specs with a bias linearization also write <spec>_bias.hpp; with
+  # `inverse: power_optimal`, <spec>_power_optimal.hpp.
   set(extra_outputs "")
   if(spec IN_LIST AMBC_BIAS_SPECS)
-    set(extra_outputs ${AMBC_ROUNDTRIP_DIR}/${spec}/${spec}_bias.hpp)
+    list(APPEND extra_outputs ${AMBC_ROUNDTRIP_DIR}/${spec}/${spec}_bias.hpp)
+  endif()
+  if(spec MATCHES "_power$")
+    list(APPEND extra_outputs ${AMBC_ROUNDTRIP_DIR}/${spec}/${spec}_power_optimal.hpp)
   endif()
   add_custom_command(OUTPUT ${header} ${extra_outputs}
     COMMAND $<TARGET_FILE:ambc> compile ${PROJECT_SOURCE_DIR}/specs/${spec}.yaml -o ${AMBC_ROUNDTRIP_DIR} > /dev/null
@@ -57,15 +63,14 @@ add_custom_target(roundtrip_headers DEPENDS ${AMBC_ROUNDTRIP_HEADERS})
 # What a controller build demands of a generated header.
 set(AMBC_GENERATED_CODE_FLAGS -Wall -Wextra -Werror -pedantic -Wshadow -Wconversion -Wdouble-promotion)
 
-add_executable(ambc_roundtrip_tests roundtrip/roundtrip_test.cpp roundtrip/float_variant.cpp roundtrip/dynamics_roundtrip.cpp)
+add_executable(ambc_roundtrip_tests roundtrip/roundtrip_test.cpp roundtrip/float_variant.cpp roundtrip/dynamics_roundtrip.cpp
+  roundtrip/power_optimal_roundtrip.cpp)
 add_dependencies(ambc_roundtrip_tests roundtrip_headers)
 target_include_directories(ambc_roundtrip_tests PRIVATE ${AMBC_ROUNDTRIP_DIR})
 target_link_libraries(ambc_roundtrip_tests PRIVATE ambc_compiler ambc::runtime GTest::gtest_main)
 target_compile_definitions(ambc_roundtrip_tests PRIVATE AMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-set_source_files_properties(roundtrip/float_variant.cpp PROPERTIES COMPILE_OPTIONS "${AMBC_GENERATED_CODE_FLAGS}")
-# The dynamics header under the controller flags too (-Wno-... none: the header itself must be clean;
-# the test around it includes the compiler, whose GiNaC headers are not, so only the header's own
-# warnings are promoted: it is also built alone in examples/thrust_pid).
+set_source_files_properties(roundtrip/float_variant.cpp roundtrip/power_optimal_roundtrip.cpp
+  PROPERTIES COMPILE_OPTIONS "${AMBC_GENERATED_CODE_FLAGS}")
 gtest_discover_tests(ambc_roundtrip_tests DISCOVERY_TIMEOUT 60)
 
 # The installed CMake package, used by a standalone project (find_package + ambc_generate).

@@ -4,6 +4,7 @@
 #include "emit/bias_report.hpp"
 #include "emit/canonical_printer.hpp"
 #include "emit/dynamics_emitter.hpp"
+#include "emit/power_optimal_json.hpp"
 
 namespace ambc::emit {
 
@@ -24,7 +25,7 @@ json rows(const Eigen::MatrixXd& m) {
 }  // namespace
 
 json json_report(const model::MagneticModel& model, const solve::NominalModel& nominal,
-                 const solve::LinearizationResult* linearization, const solve::ElectricalStage* electrical) {
+                 const ReportInputs& inputs) {
     const auto& a = model.actuator;
     json report;
     report["name"] = a.name;
@@ -90,8 +91,9 @@ json json_report(const model::MagneticModel& model, const solve::NominalModel& n
     }
     report["X"] = x;
     report["dX"] = dx;
-    if (linearization) report["linearization"] = linearization_report(model, *linearization);
-    if (electrical) add_dynamics_json(report, model, *electrical);
+    if (inputs.linearization) report["linearization"] = linearization_report(model, *inputs.linearization);
+    if (inputs.electrical) add_dynamics_json(report, model, *inputs.electrical);
+    if (inputs.power_optimal) report["power_optimal"] = power_optimal_json(model, *inputs.power_optimal);
     return report;
 }
 

@@ -8,14 +8,19 @@
 #include "solve/dynamics.hpp"
 #include "solve/fault_cases.hpp"
 #include "solve/nominal.hpp"
+#include "solve/power_optimal_inverse.hpp"
 
 namespace ambc::emit {
 
 // Keys keep their insertion order so the printed report is deterministic.
-// With a solved linearization, adds its "linearization" key (emit/bias_report.hpp);
-// with an electrical stage, the dynamic model's keys follow (emit/dynamics_emitter.hpp).
+// What the later stages solved, each absent when the spec did not ask for it.
+struct ReportInputs {
+    const solve::LinearizationResult* linearization = nullptr;  // adds "linearization" (emit/bias_report.hpp)
+    const solve::ElectricalStage* electrical = nullptr;          // adds the dynamic model's keys (emit/dynamics_emitter.hpp)
+    const solve::PowerOptimalSolution* power_optimal = nullptr;  // adds "power_optimal" (emit/power_optimal_json.hpp)
+};
+
 nlohmann::ordered_json json_report(const model::MagneticModel& model, const solve::NominalModel& nominal,
-                                   const solve::LinearizationResult* linearization = nullptr,
-                                   const solve::ElectricalStage* electrical = nullptr);
+                                   const ReportInputs& inputs = {});
 
 }  // namespace ambc::emit

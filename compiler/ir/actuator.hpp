@@ -16,6 +16,7 @@
 #include "ir/diagnostics.hpp"
 #include "ir/electrical.hpp"
 #include "ir/linearization.hpp"
+#include "ir/inverse.hpp"
 
 namespace ambc::ir {
 
@@ -115,6 +116,7 @@ struct Actuator {
     std::optional<Electrical> electrical;  // amplifier, operating point, eddy currents, plant
     // Present when the spec has iron.saturation or a `linearization`/`faults` key.
     std::optional<Linearization> linearization;
+    std::optional<PowerOptimalInverse> power_optimal;  // the spec's `inverse: {kind: power_optimal}`
 };
 
 }  // namespace ambc::ir

@@ -1,0 +1,140 @@
+#include "emit/power_optimal_emitter.hpp"
+
+#include <fmt/format.h>
+
+#include <optional>
+#include <vector>
+
+#include "ambc_version.hpp"
+#include "emit/cxx_codegen.hpp"
+#include "emit/template_renderer.hpp"
+
+namespace ambc::emit {
+
+namespace {
+
+using kainjow::mustache::data;
+
+std::string literal(double value) { return "T(" + cxx_literal(value) + ")"; }
+
+std::string braced(const Eigen::VectorXd& v) {
+    std::string s = "{{";
+    for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + literal(v(i));
+    return s + "}}";
+}
+
+std::string braced_matrix(const Eigen::MatrixXd& m) {
+    std::string s = "{{\n";
+    for (Eigen::Index r = 0; r < m.rows(); ++r)
+        s += "    " + braced(m.row(r).transpose()) + (r + 1 < m.rows() ? ",\n" : "\n");
+    return s + "}}";
+}
+
+// One line per node vector keeps the table readable and diffs local.
+std::string braced_table(const std::vector<double>& values, std::size_t width) {
+    std::string s = "{{\n";
+    for (std::size_t i = 0; i < values.size(); i += width) {
+        s += "    ";
+        for (std::size_t c = 0; c < width; ++c) s += literal(values[i + c]) + (i + c + 1 < values.size() ? ", " : "");
+        s += "\n";
+    }
+    return s + "}}";
+}
+
+// The table in the base header's currents î = P i, when i = R î recovers
+// every node exactly (R = S⁺K: no flux-free component in the optimal
+// currents). Then currents_optimal() is interpolation alone and the
+// set currents cost the product; otherwise the other way round.
+std::optional<std::vector<double>> independent_table(const model::MagneticModel& model,
+                                                     const solve::PowerOptimalSolution& solution,
+                                                     Eigen::MatrixXd& set_from_independent) {
+    const auto& t = solution.table;
+    const Eigen::MatrixXd s = solve::set_to_pole_matrix(model);
+    set_from_independent = s.completeOrthogonalDecomposition().solve(solve::to_double(model.coils.K, {}));
+    const Eigen::MatrixXd& p = solution.independent_from_set;
+    std::vector<double> out;
+    const auto sets = static_cast<std::size_t>(t.set_count);
+    for (std::size_t i = 0; i < t.values.size(); i += sets) {
+        const Eigen::Map<const Eigen::VectorXd> v(t.values.data() + i, t.set_count);
+        const Eigen::VectorXd hat = p * v;
+        if ((set_from_independent * hat - v).norm() > 1e-12 * std::max(1.0, v.norm())) return std::nullopt;
+        for (Eigen::Index c = 0; c < hat.size(); ++c) out.push_back(hat(c));
+    }
+    return out;
+}
+
+std::string number(double v) { return fmt::format("{:.6g}", v); }
+
+}  // namespace
+
+GeneratedFile emit_power_optimal_header(const model::MagneticModel& model, const solve::PowerOptimalSolution& solution) {
+    const auto& a = model.actuator;
+    const auto& spec = *a.power_optimal;
+    const auto& t = solution.table;
+    const auto& p = solution.problem;
+    const bool polar = t.dof_count == 2;
+
+    data context;
+    context.set("name", a.name);
+    context.set("version", std::string(ambc::version));
+    context.set("spec", a.spec_basename);
+    context.set("max_residual", fmt::format("{:.2g}", t.max_residual));
+    context.set("set_count", std::to_string(t.set_count));
+
+    data set_lines{data::type::list};
+    for (std::size_t c = 0; c < model.coils.alive_sets.size(); ++c) {
+        std::string line = fmt::format("i[{}]: pole coils", c);
+        for (const auto& member : a.coils.sets[static_cast<std::size_t>(model.coils.alive_sets[c])].members)
+            line += fmt::format(" {}{}", member.sign < 0 ? "-" : "+", member.pole + 1);
+        data d;
+        d.set("line", line);
+        set_lines.push_back(d);
+    }
+    context.set("set_lines", set_lines);
+
+    std::string bias_text;
+    switch (spec.scheme) {
+        case ir::BiasScheme::nsns: bias_text = "NSNS, "; break;
+        case ir::BiasScheme::nnss: bias_text = "NNSS, "; break;
+        default: break;
+    }
+    bias_text += "{";
+    for (Eigen::Index c = 0; c < p.bias.size(); ++c) bias_text += (c ? ", " : "") + number(p.bias(c));
+    context.set("bias_text", bias_text + "} A");
+    context.set("weights_text", spec.weights.empty() ? std::string("identity") : std::string("as given in the spec"));
+
+    const double h = t.force_max / (t.magnitudes - 1);
+    const std::string unit = a.dofs[0].kind == ir::DofKind::rotation ? "N*m" : "N";
+    context.set("force_unit", unit);
+    if (polar) {
+        context.set("layout_text",
+                    fmt::format("polar, {} directions x {} magnitudes 0..{} {}, bicubic Hermite in (|f|, diamond angle)", t.angles,
+                                t.magnitudes, number(t.force_max), unit));
+        context.set("clamp_text", ", direction kept");
+    } else {
+        context.set("layout_text", fmt::format("{} nodes over [-{}, {}] {}, cubic Hermite", 2 * t.magnitudes - 1,
+                                               number(t.force_max), number(t.force_max), unit));
+        context.set("clamp_text", "");
+    }
+    context.set("polar", data(polar));
+    context.set("line", data(!polar));
+    context.set("angles", std::to_string(t.angles));
+    context.set("magnitudes", std::to_string(t.magnitudes));
+    context.set("node_count", std::to_string(polar ? t.angles * t.magnitudes : 2 * t.magnitudes - 1));
+    context.set("force_max", literal(t.force_max));
+    context.set("step", literal(h));
+    context.set("bias", braced(p.bias));
+    Eigen::MatrixXd set_from_independent;
+    const auto hat = independent_table(model, solution, set_from_independent);
+    context.set("stores_independent", data(hat.has_value()));
+    context.set("stores_sets", data(!hat.has_value()));
+    context.set("independent_from_set", braced_matrix(solution.independent_from_set.transpose()));
+    context.set("set_from_independent", braced_matrix(set_from_independent.transpose()));
+    const std::size_t width = hat ? model.coil_count : static_cast<std::size_t>(t.set_count);
+    const std::vector<double>& values = hat ? *hat : t.values;
+    context.set("value_count", std::to_string(values.size()));
+    context.set("table", braced_table(values, width));
+    return {a.name + "/" + a.name + "_power_optimal.hpp", render_template("power_optimal.hpp.mustache", context)};
+}
+
+}  // namespace ambc::emit
