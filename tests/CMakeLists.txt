@@ -46,20 +46,24 @@ foreach(spec ${AMBC_SPECS})
     COMMENT "ambc compile specs/${spec}.yaml (round trip)")
   list(APPEND AMBC_ROUNDTRIP_HEADERS ${header})
 endforeach()
+# A test spec with a singular inductance matrix and an amplifier (not from a paper).
+set(header ${AMBC_ROUNDTRIP_DIR}/quad4_amplifier/quad4_amplifier_dynamics.hpp)
+add_custom_command(OUTPUT ${header}
+  COMMAND $<TARGET_FILE:ambc> compile ${CMAKE_CURRENT_SOURCE_DIR}/dynamics/quad4_amplifier.yaml -o ${AMBC_ROUNDTRIP_DIR} > /dev/null
+  DEPENDS ambc ${CMAKE_CURRENT_SOURCE_DIR}/dynamics/quad4_amplifier.yaml
+  COMMENT "ambc compile tests/dynamics/quad4_amplifier.yaml (round trip)")
+list(APPEND AMBC_ROUNDTRIP_HEADERS ${header})
 add_custom_target(roundtrip_headers DEPENDS ${AMBC_ROUNDTRIP_HEADERS})
 
 # What a controller build demands of a generated header.
 set(AMBC_GENERATED_CODE_FLAGS -Wall -Wextra -Werror -pedantic -Wshadow -Wconversion -Wdouble-promotion)
 
-add_executable(ambc_roundtrip_tests roundtrip/roundtrip_test.cpp roundtrip/float_variant.cpp roundtrip/dynamics_roundtrip.cpp)
+add_executable(ambc_roundtrip_tests roundtrip/roundtrip_test.cpp roundtrip/float_variant.cpp roundtrip/dynamics_roundtrip.cpp roundtrip/dynamics_float.cpp)
 add_dependencies(ambc_roundtrip_tests roundtrip_headers)
 target_include_directories(ambc_roundtrip_tests PRIVATE ${AMBC_ROUNDTRIP_DIR})
 target_link_libraries(ambc_roundtrip_tests PRIVATE ambc_compiler ambc::runtime GTest::gtest_main)
-target_compile_definitions(ambc_roundtrip_tests PRIVATE AMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-set_source_files_properties(roundtrip/float_variant.cpp PROPERTIES COMPILE_OPTIONS "${AMBC_GENERATED_CODE_FLAGS}")
-# The dynamics header under the controller flags too (-Wno-... none: the header itself must be clean;
-# the test around it includes the compiler, whose GiNaC headers are not, so only the header's own
-# warnings are promoted: it is also built alone in examples/thrust_pid).
+target_compile_definitions(ambc_roundtrip_tests PRIVATE AMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" AMBC_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+set_source_files_properties(roundtrip/float_variant.cpp roundtrip/dynamics_float.cpp PROPERTIES COMPILE_OPTIONS "${AMBC_GENERATED_CODE_FLAGS}")
 gtest_discover_tests(ambc_roundtrip_tests DISCOVERY_TIMEOUT 60)
 
 # examples/thrust_pid: a standalone program on the generated thrust dynamics

@@ -49,3 +49,33 @@ TEST(DynamicsHeader, ThrustMatricesRoundTripExactlyInDoubleAndToFloatPrecision) 
 }
 
 }  // namespace
+
+#include "dynamics_float.hpp"
+
+namespace {
+
+void expect_close(const std::vector<double>& f, const std::vector<double>& d, const char* what) {
+    ASSERT_EQ(f.size(), d.size());
+    double scale = 1e-12;
+    for (double v : d) scale = std::max(scale, std::abs(v));
+    for (std::size_t i = 0; i < d.size(); ++i) EXPECT_NEAR(f[i], d[i], 1e-5 * scale) << what << " state " << i;
+}
+
+TEST(DynamicsHeader, FloatStepMatchesDoubleStep) {
+    expect_close(dynamics_float::thrust_step_float(), dynamics_float::thrust_step_double(), "thrust");
+    expect_close(dynamics_float::quad4_step_float(), dynamics_float::quad4_step_double(), "quad4_amplifier");
+}
+
+// The 4-pole's zero-inductance mode (power paper eq 30) is solved
+// algebraically: one state fewer than circuits + amplifiers + rotor.
+TEST(DynamicsHeader, SingularInductanceLosesOneState) {
+    EXPECT_EQ(dynamics_float::quad4_algebraic_states_removed(), 1u);
+    const auto c = ambc::compile_spec_file(std::string(AMBC_TESTS_DIR) + "/dynamics/quad4_amplifier.yaml");
+    EXPECT_EQ(c.electrical->dynamics.algebraic_modes, 1);
+    // Open loop: the bias makes a negative stiffness in x and y (one unstable pole each).
+    int unstable = 0;
+    for (const auto& p : c.electrical->dynamics.plant_poles) unstable += p.real() > 1e-9;
+    EXPECT_EQ(unstable, 2);
+}
+
+}  // namespace
