@@ -15,6 +15,7 @@
 #include "emit/output_writer.hpp"
 #include "ir/diagnostics.hpp"
 #include "pipeline.hpp"
+#include "emit/dynamics_emitter.hpp"
 #include "emit/json_report.hpp"
 #include "emit/text_report.hpp"
 
@@ -52,7 +53,8 @@ int run(CLI::App& app, int argc, char** argv) {
     if (report->parsed()) {
         const auto& c = compilations.front();
         if (as_json) std::cout << ambc::emit::json_report(c.model, c.nominal, c.electrical ? &*c.electrical : nullptr).dump(2) << "\n";
-        else std::cout << ambc::emit::text_report(c.model, c.nominal);
+        else std::cout << ambc::emit::text_report(c.model, c.nominal)
+                       << (c.electrical ? ambc::emit::dynamics_text(c.model, *c.electrical) : std::string());
         return 0;
     }
     std::vector<ambc::emit::GeneratedFile> files;

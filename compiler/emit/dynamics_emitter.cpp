@@ -284,6 +284,48 @@ std::vector<GeneratedFile> emit_dynamics(const model::MagneticModel& model, cons
             {a.name + "/" + a.name + "_dynamics.m", render_template("dynamics.m.mustache", m_context)}};
 }
 
+std::string dynamics_text(const model::MagneticModel& model, const solve::ElectricalStage& stage) {
+    const auto& e = stage.numbers;
+    const auto& d = stage.dynamics;
+    auto matrix = [](const Eigen::MatrixXd& m) {
+        std::string s;
+        for (Eigen::Index r = 0; r < m.rows(); ++r) {
+            s += "  ";
+            for (Eigen::Index c = 0; c < m.cols(); ++c) s += fmt::format("{:>14.6g}", m(r, c));
+            s += "\n";
+        }
+        return s;
+    };
+    std::string s = "\nElectrical model at the operating point (circuit bias currents [A]):\n" + matrix(e.bias.transpose());
+    s += "Ki = dF/dI per circuit (eq 36-37) [N/A]:\n" + matrix(e.Ki);
+    s += "Kx = -dF/dq (F = Ki i - Kx q) [N/m]:\n" + matrix(e.Kx);
+    s += "L, inductance of the circuits [H]:\n" + matrix(e.L);
+    s += "  eigenvalues:" + [&] {
+        std::string t;
+        for (Eigen::Index i = 0; i < e.inductance_eigenvalues.size(); ++i) t += fmt::format(" {:.6g}", e.inductance_eigenvalues(i));
+        return t;
+    }() + "\n";
+    if (e.null_space.cols() > 0) {
+        s += fmt::format("  {} zero-inductance mode(s) (a pure resistance to a switching amplifier), basis:\n",
+                         e.null_space.cols()) +
+             matrix(e.null_space.transpose());
+        if (e.ring_applicable)
+            s += fmt::format("  decoupling ring (power paper eq 33): l_p = {:.6g} H per circuit{}\n", e.ring_inductance,
+                             e.ring_decouples ? ", which makes L diagonal (eq 34)" : "");
+    }
+    s += "E = dλ/dq, back-EMF per unit velocity [V s/m]:\n" + matrix(e.E);
+    s += "Poles of amplifiers + coils [1/s]: " + pole_text(d.actuator_poles) + "\n";
+    if (d.plant) s += "Poles with the rotor [1/s]: " + pole_text(d.plant_poles) + "\n";
+    for (std::size_t k = 0; k < d.voltage_limit_hz.size(); ++k)
+        s += fmt::format("Back-EMF of a {:g} motion of {} reaches the bus voltage above {:.4g} Hz\n",
+                         d.voltage_limit_amplitude[k], model.actuator.dofs[k].name, d.voltage_limit_hz[k]);
+    if (d.eddy)
+        s += fmt::format("Eddy-current lag 1/(1 + {:.6g} sqrt(s)): {} pole/zero pairs, relative error <= {:.3g} over {:g}-{:g} Hz\n",
+                         d.eddy->coefficient, d.eddy->order, d.eddy->max_relative_error, d.eddy->band_low_hz,
+                         d.eddy->band_high_hz);
+    return s;
+}
+
 void add_dynamics_json(json& report, const model::MagneticModel& model, const solve::ElectricalStage& stage) {
     const auto& el = *model.actuator.electrical;
     const auto& e = stage.numbers;

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <string>
 #include <vector>
 
 #include "emit/header_emitter.hpp"
@@ -14,6 +15,9 @@
 namespace ambc::emit {
 
 std::vector<GeneratedFile> emit_dynamics(const model::MagneticModel& model, const solve::ElectricalStage& stage);
+
+// The dynamic model's part of `ambc report` (text).
+std::string dynamics_text(const model::MagneticModel& model, const solve::ElectricalStage& stage);
 
 // Adds the dynamic model's keys to a report.
 void add_dynamics_json(nlohmann::ordered_json& report, const model::MagneticModel& model,
