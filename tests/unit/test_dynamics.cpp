@@ -8,6 +8,7 @@
 #include <cmath>
 #include <complex>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -259,7 +260,9 @@ TEST(ThrustBearing, EddyLagInTheStateSpaceIsEq26And27) {
         const cd ga_exact = ambc::solve::amplifier_transconductance(d, L0, R, s, 0.002);
         EXPECT_LT(std::abs(ga - ga_exact), 2 * d.eddy->max_relative_error * std::abs(ga_exact)) << f << " Hz";
         // The lag is visible: at 400 Hz and up it is not the eddy-free G_a.
-        if (f >= 400) EXPECT_GT(std::abs(ga_exact - ambc::solve::amplifier_transconductance(d, L0, R, s)), 0.01 * std::abs(ga_exact));
+        if (f >= 400) {
+            EXPECT_GT(std::abs(ga_exact - ambc::solve::amplifier_transconductance(d, L0, R, s)), 0.01 * std::abs(ga_exact));
+        }
     }
 }
 
@@ -452,6 +455,37 @@ TEST(ThrustBearing, DiscretisationMatchesTheContinuousModelAtTheSamples) {
         for (const auto& q : discrete) best = std::min(best, std::abs(q - z));
         EXPECT_LT(best, 1e-8) << p;
     }
+}
+
+}  // namespace
+
+namespace {
+
+// The spec's transfer functions are split exactly: 0.232 stays 29/125.
+TEST(DynamicsSpec, TransferFunctionsAreExactPolynomials) {
+    const auto a = ambc::spec::read_spec_text(thrust_text, "thrust.yaml");
+    ASSERT_TRUE(a.electrical.has_value());
+    const auto& gi = a.electrical->amplifier.current_gain;
+    const auto& gv = a.electrical->amplifier.voltage_gain;
+    // G_I = (206 s + 578)/(0.232 s), in whatever common scaling GiNaC's normal form picks.
+    ASSERT_EQ(gi.numerator.size(), 2u);
+    ASSERT_EQ(gi.denominator.size(), 2u);
+    EXPECT_TRUE(gi.denominator[0].is_zero());
+    EXPECT_TRUE((gi.numerator[1] / gi.denominator[1] - GiNaC::numeric(206 * 125, 29)).is_zero());
+    EXPECT_TRUE((gi.numerator[0] / gi.denominator[1] - GiNaC::numeric(578 * 125, 29)).is_zero());
+    ASSERT_EQ(gv.numerator.size(), 2u);
+    EXPECT_TRUE((gv.numerator[0] / gv.denominator[1] - 867).is_zero());
+    EXPECT_TRUE((gv.numerator[1] / gv.denominator[1] - 309).is_zero());
+    EXPECT_TRUE((a.electrical->amplifier.sense_resistance - GiNaC::numeric(29, 125)).is_zero());
+    ASSERT_EQ(a.electrical->operating_point.currents.size(), 2u);
+    ASSERT_TRUE(a.electrical->plant.has_value());
+    EXPECT_TRUE((a.electrical->plant->inertia[0] - 34).is_zero());
+}
+
+// Without `amplifier` there is no electrical stage (and no extra output).
+TEST(DynamicsSpec, NoAmplifierNoElectricalStage) {
+    const auto model = ambc::model::derive(ambc::spec::read_spec_file(std::string(AMBC_SOURCE_DIR) + "/specs/quad4.yaml"));
+    EXPECT_FALSE(ambc::derive_electrical_stage(model).has_value());
 }
 
 }  // namespace
