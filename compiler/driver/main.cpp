@@ -16,6 +16,7 @@
 #include "ir/diagnostics.hpp"
 #include "pipeline.hpp"
 #include "emit/html_report.hpp"
+#include "emit/dynamics_emitter.hpp"
 #include "emit/json_report.hpp"
 #include "emit/text_report.hpp"
 
@@ -60,7 +61,9 @@ int run(CLI::App& app, int argc, char** argv) {
             fmt::print(stderr, "wrote {}/index.html\n", html_dir);
         }
         if (as_json) std::cout << report_json.dump(2) << "\n";
-        else if (html_dir.empty()) std::cout << ambc::emit::text_report(c.model, c.nominal);
+        else if (html_dir.empty())
+            std::cout << ambc::emit::text_report(c.model, c.nominal)
+                      << (c.electrical ? ambc::emit::dynamics_text(c.model, *c.electrical) : std::string());
         return 0;
     }
     std::vector<ambc::emit::GeneratedFile> files;
