@@ -38,3 +38,20 @@ if(first STREQUAL last_out)
   message(FATAL_ERROR "the force did not change with the spec")
 endif()
 message(STATUS "installed package works: ${first} -> ${last_out}")
+
+# examples/controller against the same fresh install: the closed loop through coil failures.
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/controller -B ${WORK_DIR}/controller -G Ninja
+                        -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "configuring examples/controller failed:\n${out}\n${err}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/controller RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "building examples/controller failed:\n${out}\n${err}")
+endif()
+execute_process(COMMAND ${WORK_DIR}/controller/controller RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "examples/controller failed:\n${out}")
+endif()
+message(STATUS "examples/controller:\n${out}")
