@@ -89,7 +89,7 @@ add_test(NAME installed_package
 # The HTML design report in headless Chromium: every figure must render.
 add_test(NAME html_report
   COMMAND ${CMAKE_COMMAND} -DAMBC=$<TARGET_FILE:ambc> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/html_check "-DSPECS=radial8_fail678;thrust"
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/html_check "-DSPECS=radial8;radial8_power;thrust;threedof"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/html_check.cmake)
 
 # examples/thrust_pid: a standalone program on the generated thrust dynamics

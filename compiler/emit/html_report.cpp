@@ -149,6 +149,93 @@ data section(const std::string& heading, const std::string& body) {
     return d;
 }
 
+std::string figure(const std::string& svg, const std::string& caption) {
+    return "<figure class='plot'>" + svg + "<figcaption>" + caption + "</figcaption></figure>";
+}
+
+std::string failed_text(const json& failed) {
+    std::string s;
+    for (const auto& pole : failed) s += (s.empty() ? "" : ", ") + std::to_string(pole.get<int>());
+    return s.empty() ? "none" : s;
+}
+
+// Bias paper §4-5: capacity per failure case, table and polar curves.
+std::string linearization_section(const json& lin) {
+    std::string html = "<table><tr><th>failed coils</th><th>feasible</th><th>c0 [&radic;N]</th><th>load capacity</th>"
+                       "<th>multistart best</th><th>limiting element</th><th>at angle [deg]</th><th>eq 27 residual</th></tr>";
+    Plot polar{"Load capacity per force direction (at each case's c0)", "", "", {}, true};
+    for (const auto& c : lin["cases"]) {
+        const bool feasible = c["feasible"].get<bool>();
+        html += "<tr><td class='text'>" + failed_text(c["failed"]) + "</td><td>" + (feasible ? "yes" : "no") + "</td>";
+        if (feasible) {
+            html += fmt::format("<td>{:.4g}</td><td>{:.4g}</td><td>{:.4g}</td><td class='text'>{}</td><td>{:.1f}</td><td>{:.2g}</td></tr>",
+                                c["bias"].get<double>(), c["load_capacity"].get<double>(),
+                                c.value("multistart_load_capacity", c["load_capacity"].get<double>()),
+                                escape_html(c["limiting"]["element"].get<std::string>()),
+                                c["limiting"]["angle_deg"].get<double>(), c["residual"].get<double>());
+            if (c.contains("polar") && polar.series.size() < 10) {
+                PlotSeries series{"failed: " + failed_text(c["failed"]), {}};
+                for (const auto& point : c["polar"])
+                    series.points.emplace_back(point[0].get<double>() * pi / 180, point[1].get<double>());
+                if (!series.points.empty()) series.points.push_back(series.points.front());
+                polar.series.push_back(series);
+            }
+        } else {
+            html += "<td colspan='6' class='text'>" + escape_html(c.value("reason", std::string("no linearization"))) +
+                    "</td></tr>";
+        }
+    }
+    html += "</table>";
+    if (!polar.series.empty())
+        html += figure(plot_svg(polar, 560, 520),
+                       "Largest force in each direction before any leg, back-iron or journal segment reaches B<sub>sat</sub> "
+                       "(bias paper eq 33-47), one curve per failure case [N].");
+    return html;
+}
+
+// Power paper Figure 5: power against force, power-optimal beside eq 28.
+std::string power_optimal_section(const json& power) {
+    Plot plot{"Power against force magnitude (power paper Figure 5)", "force [N]", "i'Qi [A^2]", {}};
+    PlotSeries optimal{"power-optimal (worst direction)", {}}, linearization{"bias linearization, eq 28", {}};
+    for (const auto& point : power["power"]) {
+        optimal.points.emplace_back(point["force"].get<double>(), point["cost_A2"]["max"].get<double>());
+        if (point.contains("bias_linearization_cost_A2"))
+            linearization.points.emplace_back(point["force"].get<double>(),
+                                              point["bias_linearization_cost_A2"]["max"].get<double>());
+    }
+    plot.series.push_back(optimal);
+    if (!linearization.points.empty()) plot.series.push_back(linearization);
+    return figure(plot_svg(plot), "Power-optimal inverse (continuation of eq 15 from the bias i<sub>o</sub>) against "
+                                  "the opposed-horseshoe bias linearization of eq 28, same bearing.");
+}
+
+// Dynamics paper: Bode plots of the amplifier/actuator responses.
+std::string bode_section(const json& bode) {
+    std::string html;
+    const auto& frequency = bode["frequency_hz"];
+    Plot magnitude{"Magnitude", "frequency [Hz]", "|G| [dB]", {}, false, true};
+    Plot phase{"Phase", "frequency [Hz]", "phase [deg]", {}, false, true};
+    std::size_t shown = 0;
+    for (const auto& response : bode["responses"]) {
+        const std::string output = response["output"].get<std::string>();
+        if (output.rfind("F", 0) != 0 || shown >= 4) continue;  // the force responses: K_i G_a and K_x G_x
+        ++shown;
+        const std::string title = output + " / " + response["input"].get<std::string>();
+        PlotSeries m{title, {}}, ph{title, {}};
+        for (std::size_t k = 0; k < frequency.size(); ++k) {
+            m.points.emplace_back(frequency[k].get<double>(), 20 * std::log10(std::max(response["magnitude"][k].get<double>(), 1e-300)));
+            ph.points.emplace_back(frequency[k].get<double>(), response["phase_deg"][k].get<double>());
+        }
+        magnitude.series.push_back(m);
+        phase.series.push_back(ph);
+    }
+    if (shown == 0) return "<p class='note'>No force responses in the report.</p>";
+    html += figure(plot_svg(magnitude), "Force per amplifier command (K<sub>i</sub>G<sub>a</sub>, eq 22) and per "
+                                        "position (the band-limited stiffness K<sub>x</sub>G<sub>x</sub>).");
+    html += figure(plot_svg(phase), "Phase of the same responses.");
+    return html;
+}
+
 }  // namespace
 
 std::string html_report(const json& report) {
@@ -190,6 +277,12 @@ std::string html_report(const json& report) {
         matrices += "<p>X<sub>" + escape_html(dof) + "</sub> at nominal, F = &Icirc;'X&Icirc; [N/A²] (eq 16)</p>" +
                     matrix_table(x, "", "");
     sections.push_back(section("Force model at the nominal position", matrices));
+    if (report.contains("linearization"))
+        sections.push_back(section("Bias linearization: load capacity per failure case", linearization_section(report["linearization"])));
+    if (report.contains("power_optimal"))
+        sections.push_back(section("Power-optimal inverse", power_optimal_section(report["power_optimal"])));
+    if (report.contains("bode"))
+        sections.push_back(section("Amplifier and actuator dynamics", bode_section(report["bode"])));
     context.set("sections", sections);
     return render_template("report.html.mustache", context);
 }
