@@ -82,6 +82,9 @@ Miso realise(const std::vector<double>& monic_denominator, const std::vector<std
 
 Eigen::MatrixXd block_diagonal(const Eigen::MatrixXd& block, Eigen::Index copies) {
     Eigen::MatrixXd r = Eigen::MatrixXd::Zero(block.rows() * copies, block.cols() * copies);
+    // An empty block (an amplifier without states) has a null data pointer, and
+    // Eigen would offset it: undefined behaviour, reported by UBSan.
+    if (block.size() == 0) return r;
     for (Eigen::Index k = 0; k < copies; ++k) r.block(k * block.rows(), k * block.cols(), block.rows(), block.cols()) = block;
     return r;
 }

@@ -77,7 +77,9 @@ inline constexpr std::array<std::int16_t, 64> case_of_mask = {{0, -1, -1, -1, -1
     -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1}};
 
 [[nodiscard]] constexpr int case_index(fault_mask mask) noexcept {
-    return mask.bits < case_of_mask.size() ? case_of_mask[mask.bits] : -1;
+    // A bit past the last coil names no coil: no case.
+    const auto index = static_cast<std::size_t>(mask.bits);
+    return index < case_of_mask.size() ? case_of_mask[index] : -1;
 }
 
 
