@@ -163,7 +163,9 @@ std::string failed_text(const json& failed) {
 std::string linearization_section(const json& lin) {
     std::string html = "<table><tr><th>failed coils</th><th>feasible</th><th>c0 [&radic;N]</th><th>load capacity</th>"
                        "<th>multistart best</th><th>limiting element</th><th>at angle [deg]</th><th>eq 27 residual</th></tr>";
-    Plot polar{"Load capacity per force direction (at each case's c0)", "", "", {}, true};
+    Plot polar;
+    polar.title = "Load capacity per force direction (at each case's c0)";
+    polar.polar = true;
     for (const auto& c : lin["cases"]) {
         const bool feasible = c["feasible"].get<bool>();
         html += "<tr><td class='text'>" + failed_text(c["failed"]) + "</td><td>" + (feasible ? "yes" : "no") + "</td>";
@@ -195,7 +197,10 @@ std::string linearization_section(const json& lin) {
 
 // Power paper Figure 5: power against force, power-optimal beside eq 28.
 std::string power_optimal_section(const json& power) {
-    Plot plot{"Power against force magnitude (power paper Figure 5)", "force [N]", "i'Qi [A^2]", {}};
+    Plot plot;
+    plot.title = "Power against force magnitude (power paper Figure 5)";
+    plot.x_label = "force [N]";
+    plot.y_label = "i'Qi [A^2]";
     PlotSeries optimal{"power-optimal (worst direction)", {}}, linearization{"bias linearization, eq 28", {}};
     for (const auto& point : power["power"]) {
         optimal.points.emplace_back(point["force"].get<double>(), point["cost_A2"]["max"].get<double>());
@@ -213,8 +218,13 @@ std::string power_optimal_section(const json& power) {
 std::string bode_section(const json& bode) {
     std::string html;
     const auto& frequency = bode["frequency_hz"];
-    Plot magnitude{"Magnitude", "frequency [Hz]", "|G| [dB]", {}, false, true};
-    Plot phase{"Phase", "frequency [Hz]", "phase [deg]", {}, false, true};
+    Plot magnitude, phase;
+    magnitude.title = "Magnitude";
+    phase.title = "Phase";
+    magnitude.x_label = phase.x_label = "frequency [Hz]";
+    magnitude.y_label = "|G| [dB]";
+    phase.y_label = "phase [deg]";
+    magnitude.log_x = phase.log_x = true;
     std::size_t shown = 0;
     for (const auto& response : bode["responses"]) {
         const std::string output = response["output"].get<std::string>();
