@@ -2,9 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <map>
+
 #include "ambc_version.hpp"
 #include "emit/cxx_codegen.hpp"
 #include "emit/template_renderer.hpp"
+#include "model/linearization_equations.hpp"
 
 namespace ambc::emit {
 
@@ -123,10 +126,12 @@ GeneratedFile emit_bias_header(const model::MagneticModel& model, const solve::N
     Eigen::MatrixXd sign_pattern = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(a.poles.size()), static_cast<Eigen::Index>(sets));
     for (std::size_t s = 0; s < sets; ++s)
         for (const auto& m : a.coils.sets[s].members) sign_pattern(m.pole, static_cast<Eigen::Index>(s)) = m.sign;
+    std::vector<Eigen::MatrixXd> X_coil;
     std::string xs = "{{\n";
     for (std::size_t j = 0; j < p; ++j) {
         const Eigen::MatrixXd VT = nominal.V * sign_pattern;
-        const Eigen::MatrixXd X = -(VT.transpose() * nominal.energy_gradient[j].asDiagonal() * VT);
+        X_coil.push_back(-(VT.transpose() * nominal.energy_gradient[j].asDiagonal() * VT));
+        const Eigen::MatrixXd& X = X_coil.back();
         xs += "    {{\n";
         for (Eigen::Index r = 0; r < X.rows(); ++r) {
             std::vector<double> row(static_cast<std::size_t>(X.cols()));
@@ -136,6 +141,39 @@ GeneratedFile emit_bias_header(const model::MagneticModel& model, const solve::N
         xs += std::string("    }}") + (j + 1 < p ? ",\n" : "\n");
     }
     context.set("X_coil", xs + "}}");
+
+    // Ψ and its Jacobian as derived by the model (eq 69), in straight-line
+    // code over the X_coil table; entries of X_coil that are exactly zero (poles
+    // of different circuits) are substituted first, so their terms vanish.
+    const auto equations = model::derive_linearization_equations(sets, p);
+    GiNaC::exmap zeros;
+    std::map<std::string, std::string> names;
+    for (std::size_t r = 0; r < sets; ++r)
+        for (std::size_t c2 = 0; c2 <= p; ++c2)
+            names[equations.w(r, c2).get_name()] = fmt::format("W[{}][{}]", r, c2);
+    for (std::size_t j = 0; j < p; ++j)
+        for (std::size_t s = 0; s < sets; ++s)
+            for (std::size_t t = s; t < sets; ++t) {
+                const auto& symbol = equations.x(j, s, t);
+                names[symbol.get_name()] = fmt::format("X_coil<T>[{}][{}][{}]", j, s, t);
+                const auto si = static_cast<Eigen::Index>(s), ti = static_cast<Eigen::Index>(t);
+                if (X_coil[j](si, ti) == 0 && X_coil[j](ti, si) == 0) zeros[symbol] = 0;
+            }
+    std::vector<Output> residual, jacobian;
+    for (std::size_t k = 0; k < equations.residual.size(); ++k) {
+        const GiNaC::ex value = equations.residual[k].subs(zeros);
+        if (!value.is_zero()) residual.push_back({fmt::format("r[{}]", k), value});
+        for (std::size_t u = 0; u < equations.unknowns.size(); ++u) {
+            const GiNaC::ex d = equations.jacobian[k][u].subs(zeros);
+            if (!d.is_zero()) jacobian.push_back({fmt::format("J[{}][{}]", k, u), d});
+        }
+    }
+    auto trimmed = [](std::string text) {
+        if (!text.empty() && text.back() == '\n') text.pop_back();  // the template supplies the line break
+        return text;
+    };
+    context.set("residual_body", trimmed(emit_straight_line(residual, names)));
+    context.set("jacobian_body", trimmed(emit_straight_line(jacobian, names)));
     return {a.name + "/" + a.name + "_bias.hpp", render_template("bias.hpp.mustache", context)};
 }
 

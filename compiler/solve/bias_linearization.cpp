@@ -1,7 +1,12 @@
 #include "solve/bias_linearization.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
+#include <stdexcept>
+#include <string>
+#include <tuple>
 
 namespace ambc::solve {
 
@@ -20,53 +25,191 @@ double eq27_residual(const std::vector<Eigen::MatrixXd>& X, const Eigen::MatrixX
     return worst;
 }
 
-Eigen::VectorXd eq27_residual_vector(const std::vector<Eigen::MatrixXd>& X, const Eigen::MatrixXd& W) {
-    const std::size_t p = X.size();
-    const Eigen::Index q = W.cols();
-    Eigen::VectorXd r(static_cast<Eigen::Index>(p) * q * (q + 1) / 2);
-    Eigen::Index row = 0;
-    for (std::size_t j = 0; j < p; ++j) {
-        const Eigen::MatrixXd R = W.transpose() * X[j] * W - separation_matrix(p, j);
-        for (Eigen::Index a = 0; a < q; ++a)
-            for (Eigen::Index b = a; b < q; ++b) r(row++) = R(a, b);
-    }
-    return r;
+namespace {
+
+// One expanded term: numeric coefficient times a product of symbols.
+struct TermFactors {
+    double coefficient = 1;
+    std::vector<GiNaC::ex> symbols;  // with multiplicity
+};
+
+TermFactors factors_of(const GiNaC::ex& term) {
+    TermFactors out;
+    auto take = [&](const GiNaC::ex& f) {
+        if (GiNaC::is_a<GiNaC::numeric>(f)) {
+            out.coefficient *= GiNaC::ex_to<GiNaC::numeric>(f).to_double();
+        } else if (GiNaC::is_a<GiNaC::symbol>(f)) {
+            out.symbols.push_back(f);
+        } else if (GiNaC::is_a<GiNaC::power>(f) && GiNaC::is_a<GiNaC::symbol>(f.op(0)) && f.op(1) == 2) {
+            out.symbols.push_back(f.op(0));
+            out.symbols.push_back(f.op(0));
+        } else {
+            throw std::logic_error("linearization equations: unexpected factor in an expanded term");
+        }
+    };
+    if (GiNaC::is_a<GiNaC::mul>(term))
+        for (const auto& f : term) take(f);
+    else
+        take(term);
+    return out;
 }
 
-Eigen::MatrixXd eq27_jacobian(const std::vector<Eigen::MatrixXd>& X, const Eigen::MatrixXd& W) {
-    const std::size_t p = X.size();
-    const Eigen::Index m = W.rows(), q = W.cols();
-    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(p) * q * (q + 1) / 2, m * q);
-    Eigen::Index row = 0;
-    for (std::size_t j = 0; j < p; ++j) {
-        const Eigen::MatrixXd XW = X[j] * W;  // X_j symmetric: d(w_a'X w_b) = (X w_b)'dw_a + (X w_a)'dw_b
-        for (Eigen::Index a = 0; a < q; ++a)
-            for (Eigen::Index b = a; b < q; ++b) {
-                J.block(row, a * m, 1, m) += XW.col(b).transpose();
-                J.block(row, b * m, 1, m) += XW.col(a).transpose();
-                ++row;
+std::vector<GiNaC::ex> terms_of(const GiNaC::ex& e) {
+    const GiNaC::ex expanded = e.expand();
+    std::vector<GiNaC::ex> terms;
+    if (expanded.is_zero()) return terms;
+    if (GiNaC::is_a<GiNaC::add>(expanded))
+        for (const auto& t : expanded) terms.push_back(t);
+    else
+        terms.push_back(expanded);
+    return terms;
+}
+
+}  // namespace
+
+LinearizationProgram::LinearizationProgram(std::size_t coils_, std::size_t dofs_)
+    : LinearizationProgram(model::derive_linearization_equations(coils_, dofs_)) {}
+
+LinearizationProgram::LinearizationProgram(const model::LinearizationEquations& eq)
+    : coils(eq.coils), dofs(eq.dofs), equations(eq.residual.size()) {
+    // Symbol -> (is force entry, index); by name, since every name is unique.
+    std::map<std::string, std::pair<bool, int>> index;
+    force_entries_per_dof = eq.force_symbols.empty() ? 0 : eq.force_symbols[0].size();
+    for (std::size_t u = 0; u < eq.unknowns.size(); ++u) index[eq.unknowns[u].get_name()] = {false, static_cast<int>(u)};
+    for (std::size_t j = 0; j < eq.force_symbols.size(); ++j)
+        for (std::size_t k = 0; k < eq.force_symbols[j].size(); ++k)
+            index[eq.force_symbols[j][k].get_name()] = {true, static_cast<int>(j * force_entries_per_dof + k)};
+    force_entry.resize(force_entries_per_dof);
+    for (std::size_t s = 0; s < coils; ++s)
+        for (std::size_t t = s; t < coils; ++t) force_entry[eq.force_index(s, t)] = {static_cast<int>(s), static_cast<int>(t)};
+
+    // Splits a term into its X entry and its unknowns.
+    auto classify = [&](const TermFactors& f, int& force, std::vector<int>& w) {
+        force = -1;
+        w.clear();
+        for (const auto& sym : f.symbols) {
+            const auto it = index.find(GiNaC::ex_to<GiNaC::symbol>(sym).get_name());
+            if (it == index.end()) throw std::logic_error("linearization equations: unknown symbol");
+            if (it->second.first) {
+                if (force >= 0) throw std::logic_error("linearization equations: a term not linear in X");
+                force = it->second.second;
+            } else {
+                w.push_back(it->second.second);
             }
-    }
-    return J;
+        }
+        std::sort(w.begin(), w.end());
+    };
+    std::vector<int> w;
+    int force = -1;
+    for (std::size_t row = 0; row < eq.residual.size(); ++row)
+        for (const auto& t : terms_of(eq.residual[row])) {
+            const TermFactors f = factors_of(t);
+            classify(f, force, w);
+            if (force < 0 && w.empty())
+                residual_constants.push_back({static_cast<int>(row), f.coefficient});
+            else if (force >= 0 && w.size() == 2)
+                residual_terms.push_back({static_cast<int>(row), force, w[0], w[1], f.coefficient});
+            else
+                throw std::logic_error("linearization equations: a residual term not of the form X w w");
+        }
+    for (std::size_t row = 0; row < eq.jacobian.size(); ++row)
+        for (std::size_t col = 0; col < eq.jacobian[row].size(); ++col)
+            for (const auto& t : terms_of(eq.jacobian[row][col])) {
+                const TermFactors f = factors_of(t);
+                classify(f, force, w);
+                if (force < 0 || w.size() != 1)
+                    throw std::logic_error("linearization equations: a Jacobian term not of the form X w");
+                jacobian_terms.push_back({static_cast<int>(row), static_cast<int>(col), force, w[0], f.coefficient});
+            }
+    // GiNaC's term order varies from run to run; the summation order must not.
+    auto key_r = [](const ResidualTerm& t) { return std::tuple(t.row, t.a, t.b, t.force); };
+    std::sort(residual_terms.begin(), residual_terms.end(),
+              [&](const auto& x, const auto& y) { return key_r(x) < key_r(y); });
+    auto key_j = [](const JacobianTerm& t) { return std::tuple(t.row, t.column, t.a, t.force); };
+    std::sort(jacobian_terms.begin(), jacobian_terms.end(),
+              [&](const auto& x, const auto& y) { return key_j(x) < key_j(y); });
+    std::sort(residual_constants.begin(), residual_constants.end());
 }
 
-NewtonResult newton_solve(const std::vector<Eigen::MatrixXd>& X, Eigen::MatrixXd W, int max_iterations) {
+LinearizationSystem::LinearizationSystem(const LinearizationProgram& program, std::vector<Eigen::MatrixXd> X)
+    : X_(std::move(X)),
+      coils_(static_cast<Eigen::Index>(program.coils)),
+      columns_(static_cast<Eigen::Index>(program.dofs + 1)),
+      equations_(static_cast<Eigen::Index>(program.equations)) {
+    if (X_.size() != program.dofs) throw std::invalid_argument("linearization system: one X_j per dof");
+    for (const auto& x : X_)
+        if (x.rows() != coils_ || x.cols() != coils_)
+            throw std::invalid_argument("linearization system: X_j is not coils x coils");
+    const auto per_dof = static_cast<int>(program.force_entries_per_dof);
+    auto value = [&](int force) {
+        const auto& [s, t] = program.force_entry[static_cast<std::size_t>(force % per_dof)];
+        // Both triangles, averaged: X_j is symmetric up to rounding.
+        const auto& x = X_[static_cast<std::size_t>(force / per_dof)];
+        return 0.5 * (x(s, t) + x(t, s));
+    };
+    for (const auto& t : program.residual_terms) {
+        const double c = t.coefficient * value(t.force);
+        if (c != 0) residual_terms_.push_back({t.row, t.a, t.b, c});
+    }
+    for (const auto& t : program.jacobian_terms) {
+        const double c = t.coefficient * value(t.force);
+        if (c != 0) jacobian_terms_.push_back({t.row, t.column, t.a, c});
+    }
+    residual_constant_ = Eigen::VectorXd::Zero(equations_);
+    for (const auto& [row, c] : program.residual_constants) residual_constant_(row) += c;
+}
+
+void LinearizationSystem::residual(const Eigen::MatrixXd& W, Eigen::VectorXd& r) const {
+    r = residual_constant_;
+    const double* w = W.data();  // column-major = vec(W)
+    for (const auto& t : residual_terms_) r(t.row) += t.coefficient * w[t.a] * w[t.b];
+}
+
+void LinearizationSystem::jacobian(const Eigen::MatrixXd& W, Eigen::MatrixXd& J) const {
+    J.setZero(equations_, coils_ * columns_);
+    const double* w = W.data();
+    for (const auto& t : jacobian_terms_) J(t.row, t.column) += t.coefficient * w[t.a];
+}
+
+LinearizationSystem linearization_system(const std::vector<Eigen::MatrixXd>& X) {
+    if (X.empty()) throw std::invalid_argument("linearization system: no dofs");
+    return {LinearizationProgram(static_cast<std::size_t>(X[0].rows()), X.size()), X};
+}
+
+Eigen::VectorXd minimum_norm_solve(const Eigen::MatrixXd& J, const Eigen::VectorXd& rhs) {
+    if (J.rows() <= J.cols()) {
+        // d = J'(JJ')⁻¹ rhs; trusted only while cond(J) stays below about 1e6,
+        // where squaring it in JJ' still leaves ten good digits in the step.
+        const Eigen::MatrixXd A = J * J.transpose();
+        Eigen::LLT<Eigen::MatrixXd> llt(A);
+        if (llt.info() == Eigen::Success) {
+            const Eigen::VectorXd d = llt.matrixLLT().diagonal().cwiseAbs();
+            if (d.size() > 0 && d.minCoeff() > 1e-6 * d.maxCoeff()) return J.transpose() * llt.solve(rhs);
+        }
+    }
+    return J.completeOrthogonalDecomposition().solve(rhs);
+}
+
+NewtonResult newton_solve(const LinearizationSystem& system, Eigen::MatrixXd W, int max_iterations) {
     NewtonResult result;
     const Eigen::Index m = W.rows(), q = W.cols();
-    Eigen::VectorXd r = eq27_residual_vector(X, W);
+    if (m != system.coils() || q != system.columns()) throw std::invalid_argument("newton_solve: W has the wrong shape");
+    Eigen::VectorXd r, r_trial;
+    Eigen::MatrixXd J, trial;
+    system.residual(W, r);
     double norm = r.norm();
     int it = 0;
     for (; it < max_iterations && r.cwiseAbs().maxCoeff() > 1e-15; ++it) {
-        const Eigen::MatrixXd J = eq27_jacobian(X, W);
-        const Eigen::VectorXd step = J.completeOrthogonalDecomposition().solve(-r);  // eq 72
-        double delta = 1.0;                                                          // Δ of eq 73
+        system.jacobian(W, J);
+        const Eigen::VectorXd step = minimum_norm_solve(J, -r);  // eq 72
+        double delta = 1.0;                                       // Δ of eq 73
         bool improved = false;
         for (int halving = 0; halving < 30; ++halving, delta *= 0.5) {
-            Eigen::MatrixXd trial = W + delta * Eigen::Map<const Eigen::MatrixXd>(step.data(), m, q);
-            Eigen::VectorXd r_trial = eq27_residual_vector(X, trial);
+            trial = W + delta * Eigen::Map<const Eigen::MatrixXd>(step.data(), m, q);
+            system.residual(trial, r_trial);
             if (r_trial.norm() < norm) {
-                W = std::move(trial);
-                r = std::move(r_trial);
+                W.swap(trial);
+                r.swap(r_trial);
                 norm = r.norm();
                 improved = true;
                 break;
@@ -76,7 +219,7 @@ NewtonResult newton_solve(const std::vector<Eigen::MatrixXd>& X, Eigen::MatrixXd
     }
     result.W = std::move(W);
     result.iterations = it;
-    result.residual = eq27_residual(X, result.W);
+    result.residual = eq27_residual(system.X(), result.W);
     result.converged = std::isfinite(result.residual) && result.residual <= eq27_tolerance;
     return result;
 }
@@ -85,8 +228,9 @@ ConstraintCount eq27_count(std::size_t m, std::size_t p) {
     return {p * (p + 1) * (p + 2) / 2, m * (p + 1) - 1};
 }
 
-std::vector<Eigen::MatrixXd> multistart(const std::vector<Eigen::MatrixXd>& X, int starts, std::uint64_t seed) {
+std::vector<Eigen::MatrixXd> multistart(const LinearizationSystem& system, int starts, std::uint64_t seed) {
     std::vector<Eigen::MatrixXd> found;
+    const auto& X = system.X();
     if (X.empty() || X[0].rows() == 0) return found;
     const Eigen::Index m = X[0].rows(), q = static_cast<Eigen::Index>(X.size()) + 1;
     double scale = 0;
@@ -102,7 +246,7 @@ std::vector<Eigen::MatrixXd> multistart(const std::vector<Eigen::MatrixXd>& X, i
                 const double unit = static_cast<double>(rng() >> 11) * 0x1.0p-53;  // [0, 1), platform-independent
                 W0(r, c) = amplitude * (2 * unit - 1);
             }
-        auto result = newton_solve(X, std::move(W0));
+        auto result = newton_solve(system, std::move(W0));
         if (result.converged) found.push_back(std::move(result.W));
     }
     return found;

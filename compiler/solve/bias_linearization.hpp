@@ -4,10 +4,11 @@
 // The unknowns are vec(W) (column-major: bias column first, then one control
 // column per dof). The residual holds the upper triangle of W'X_jW - M_j for
 // every j, p(p+1)(p+2)/2 equations; eq 69 is its Jacobian (there written as
-// Ψ(I)I = b for p = 2). Each step is the minimum-norm least-squares step of
-// eq 72 (a complete orthogonal decomposition, so a rank-deficient Jacobian,
-// which eq 27's solution manifold always gives, is no problem), damped as in
-// eq 73 by halving Δ until the residual falls.
+// Ψ(I)I = b for p = 2); both are derived symbolically from X_j by
+// model/linearization_equations.hpp and evaluated from the expanded terms.
+// Each step is the minimum-norm least-squares step of eq 72 (the Jacobian is
+// wide: the solutions form a manifold, so the step must pick the shortest of
+// many), damped as in eq 73 by halving Δ until the residual falls.
 #pragma once
 
 #include <Eigen/Dense>
@@ -15,6 +16,8 @@
 #include <cstdint>
 #include <optional>
 #include <vector>
+
+#include "model/linearization_equations.hpp"
 
 namespace ambc::solve {
 
@@ -24,12 +27,72 @@ inline constexpr double eq27_tolerance = 0.5e-10;
 // M_j of eq 27: zero but for 1/2 at [0, j+1] and [j+1, 0].
 Eigen::MatrixXd separation_matrix(std::size_t p, std::size_t j);
 
-// max_j max |W'X_jW - M_j|: the `residual` of the report.
+// max_j max |W'X_jW - M_j|, straight from the definition (not from the
+// derived equations below, so it checks them): the `residual` of the report.
 double eq27_residual(const std::vector<Eigen::MatrixXd>& X, const Eigen::MatrixXd& W);
 
-Eigen::VectorXd eq27_residual_vector(const std::vector<Eigen::MatrixXd>& X, const Eigen::MatrixXd& W);
-// d residual / d vec(W), the matrix of eq 69.
-Eigen::MatrixXd eq27_jacobian(const std::vector<Eigen::MatrixXd>& X, const Eigen::MatrixXd& W);
+// Ψ and its Jacobian (model/linearization_equations.hpp) as sorted term lists,
+// read off the expanded GiNaC expressions once per (m, p). Building one uses
+// GiNaC, so it happens on the thread that owns GiNaC; evaluating never does.
+class LinearizationProgram {
+public:
+    explicit LinearizationProgram(const model::LinearizationEquations& equations);
+    LinearizationProgram(std::size_t coils, std::size_t dofs);  // derives the equations first
+
+    struct ResidualTerm {  // coefficient · X[force] · w_a · w_b added to Ψ[row]
+        int row, force, a, b;
+        double coefficient;
+    };
+    struct JacobianTerm {  // coefficient · X[force] · w_a added to J(row, column)
+        int row, column, force, a;
+        double coefficient;
+    };
+
+    std::size_t coils = 0, dofs = 0, equations = 0;
+    std::size_t force_entries_per_dof = 0;  // upper triangle of one X_j; force = j * this + index(s, t)
+    std::vector<ResidualTerm> residual_terms;
+    std::vector<std::pair<int, double>> residual_constants;  // the -M_j entries
+    std::vector<JacobianTerm> jacobian_terms;
+    std::vector<std::pair<int, int>> force_entry;  // force index within X_j -> (s, t)
+};
+
+// A program bound to one case's X_j: the X entries folded into the
+// coefficients and structural zeros dropped. Plain numbers, safe on any thread.
+class LinearizationSystem {
+public:
+    LinearizationSystem(const LinearizationProgram& program, std::vector<Eigen::MatrixXd> X);
+
+    [[nodiscard]] const std::vector<Eigen::MatrixXd>& X() const { return X_; }
+    [[nodiscard]] Eigen::Index coils() const { return coils_; }
+    [[nodiscard]] Eigen::Index columns() const { return columns_; }  // p + 1
+    [[nodiscard]] Eigen::Index equations() const { return equations_; }
+
+    void residual(const Eigen::MatrixXd& W, Eigen::VectorXd& r) const;  // Ψ(vec W)
+    void jacobian(const Eigen::MatrixXd& W, Eigen::MatrixXd& J) const;  // eq 69
+
+private:
+    struct Quadratic {
+        int row, a, b;
+        double coefficient;
+    };
+    struct Linear {
+        int row, column, a;
+        double coefficient;
+    };
+    std::vector<Eigen::MatrixXd> X_;
+    Eigen::Index coils_ = 0, columns_ = 0, equations_ = 0;
+    std::vector<Quadratic> residual_terms_;
+    Eigen::VectorXd residual_constant_;
+    std::vector<Linear> jacobian_terms_;
+};
+
+// Derives, compiles and binds in one go (GiNaC's thread only): for one-off use.
+LinearizationSystem linearization_system(const std::vector<Eigen::MatrixXd>& X);
+
+// The minimum-norm least-squares solution of J d = rhs (eq 72): through the
+// Cholesky factor of JJ' when J has full row rank and is well conditioned,
+// else by a complete orthogonal decomposition.
+Eigen::VectorXd minimum_norm_solve(const Eigen::MatrixXd& J, const Eigen::VectorXd& rhs);
 
 struct NewtonResult {
     Eigen::MatrixXd W;
@@ -38,7 +101,7 @@ struct NewtonResult {
     bool converged = false;  // residual <= eq27_tolerance
 };
 
-NewtonResult newton_solve(const std::vector<Eigen::MatrixXd>& X, Eigen::MatrixXd W, int max_iterations = 200);
+NewtonResult newton_solve(const LinearizationSystem& system, Eigen::MatrixXd W, int max_iterations = 200);
 
 // Counting argument: constraints of eq 27 against unknowns less the scaling
 // freedom of ζ (eq 41: bias column times s, control columns over s).
@@ -50,7 +113,7 @@ ConstraintCount eq27_count(std::size_t m, std::size_t p);
 
 // Many starts from one seeded generator (the same on every platform: it uses
 // only the raw 64-bit output of std::mt19937_64). Returns every converged W.
-std::vector<Eigen::MatrixXd> multistart(const std::vector<Eigen::MatrixXd>& X, int starts, std::uint64_t seed);
+std::vector<Eigen::MatrixXd> multistart(const LinearizationSystem& system, int starts, std::uint64_t seed);
 
 // Exact transfer (eq 49-50): Ŵ with V K_to Ŵ = V I_from, where I_from are the
 // pole currents (n x (p+1)) of a known solution. Returns nothing when eq 49

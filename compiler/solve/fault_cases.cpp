@@ -60,6 +60,11 @@ struct Solver {
     const NominalModel& nominal;
     const LinearizationResult& result;  // flux map, capacity dofs, saturation
     const ir::Linearization& spec;
+    const std::map<Index, LinearizationProgram>& programs;  // by coil count, built on GiNaC's thread
+
+    [[nodiscard]] LinearizationSystem system_for(const MatrixXd& K) const {
+        return {programs.at(K.cols()), force_matrices(nominal, K)};
+    }
 
     [[nodiscard]] std::string dof_name(std::size_t j) const { return model.actuator.dofs[j].name; }
 
@@ -74,21 +79,32 @@ struct Solver {
             c.bias = std::sqrt(*cap.load_capacity);
         // Worst direction at the fixed c0: element i allows (B_sat - c0|Y_i0|) c0 / |Y_if|.
         const MatrixXd Y = Vs * c.W;
+        // Symmetric stators tie elements and directions exactly: the first
+        // element within rounding of the worst is named, and a bias flux within
+        // rounding of zero reads as zero, so the report carries no rounding noise.
+        const double bias_noise = 1e-12 * Y.col(0).cwiseAbs().maxCoeff();
+        std::vector<double> bounds(static_cast<std::size_t>(Y.rows()), std::numeric_limits<double>::infinity());
+        std::vector<double> controls(bounds.size(), 0);
         double worst = std::numeric_limits<double>::infinity();
         for (Index i = 0; i < Y.rows(); ++i) {
             double control = 0;
             for (int k : result.capacity_dofs) control += Y(i, k + 1) * Y(i, k + 1);
             control = std::sqrt(control);
             if (control == 0) continue;
-            const double bound = std::max(0.0, bsat - c.bias * std::abs(Y(i, 0))) * c.bias / control;
-            if (bound < worst) {
-                worst = bound;
-                c.limiting = static_cast<std::size_t>(i);
-                c.limiting_direction = Eigen::VectorXd(static_cast<Index>(result.capacity_dofs.size()));
-                for (std::size_t k = 0; k < result.capacity_dofs.size(); ++k)
-                    c.limiting_direction(static_cast<Index>(k)) =
-                        (Y(i, 0) < 0 ? -1.0 : 1.0) * Y(i, result.capacity_dofs[k] + 1) / control;
-            }
+            const auto ui = static_cast<std::size_t>(i);
+            controls[ui] = control;
+            bounds[ui] = std::max(0.0, bsat - c.bias * std::abs(Y(i, 0))) * c.bias / control;
+            worst = std::min(worst, bounds[ui]);
+        }
+        for (Index i = 0; i < Y.rows(); ++i) {
+            const auto ui = static_cast<std::size_t>(i);
+            if (!(bounds[ui] <= worst * (1 + 1e-9))) continue;
+            c.limiting = ui;
+            c.limiting_direction = Eigen::VectorXd(static_cast<Index>(result.capacity_dofs.size()));
+            for (std::size_t k = 0; k < result.capacity_dofs.size(); ++k)
+                c.limiting_direction(static_cast<Index>(k)) =
+                    (Y(i, 0) < -bias_noise ? -1.0 : 1.0) * Y(i, result.capacity_dofs[k] + 1) / controls[ui];
+            break;
         }
         c.load_capacity = worst;
         const auto p = static_cast<Index>(model.dof_count);
@@ -121,22 +137,24 @@ struct Solver {
     }
 
     // Accepts W only if eq 27 holds (polishing with a few eq 72 steps if rounding drifted).
-    std::optional<MatrixXd> verified(const std::vector<MatrixXd>& X, MatrixXd W) const {
-        if (eq27_residual(X, W) <= eq27_tolerance * 1e-2) return W;
-        auto polished = newton_solve(X, std::move(W), 20);
+    std::optional<MatrixXd> verified(const LinearizationSystem& system, MatrixXd W) const {
+        if (eq27_residual(system.X(), W) <= eq27_tolerance * 1e-2) return W;
+        auto polished = newton_solve(system, std::move(W), 20);
         if (polished.converged) return polished.W;
         return std::nullopt;
     }
 
     // extra_candidates: pole currents (n x (p+1)) of solutions of other cases.
-    void solve(CaseSolution& c, const std::vector<MatrixXd>& extra_candidates) const {
+    // threads: how many may share this case's maximisations (1 when cases run in parallel).
+    void solve(CaseSolution& c, const std::vector<MatrixXd>& extra_candidates, unsigned threads) const {
         const auto m = c.K.cols();
         const std::size_t p = model.dof_count;
         if (m == 0) {
             c.reason = "no coil is left to carry current";
             return;
         }
-        const auto X = force_matrices(nominal, c.K);
+        const LinearizationSystem system = system_for(c.K);
+        const auto& X = system.X();
         for (std::size_t j = 0; j < p; ++j) {
             Eigen::SelfAdjointEigenSolver<MatrixXd> eig(X[j]);
             const double scale = eig.eigenvalues().cwiseAbs().maxCoeff();
@@ -148,13 +166,13 @@ struct Solver {
             }
         }
         const MatrixXd Vs = result.flux_map.S * nominal.V * c.K;
-        std::vector<MatrixXd> candidates = multistart(X, spec.starts, case_seed(spec.seed, c.failed_sets));
+        std::vector<MatrixXd> candidates = multistart(system, spec.starts, case_seed(spec.seed, c.failed_sets));
         c.solutions_found = static_cast<int>(candidates.size());
         std::vector<std::string> origins(candidates.size(), "multistart");
         for (const auto& pole_currents : extra_candidates) {
             const auto transferred = exact_transfer(nominal.V, c.K, pole_currents);
             if (!transferred) continue;  // eq 49 has no solution: this case lost flux patterns
-            if (auto v = verified(X, *transferred)) {
+            if (auto v = verified(system, *transferred)) {
                 candidates.push_back(*v);
                 origins.push_back("exact transfer (eq 49-50) from a case with more coils");
             }
@@ -181,12 +199,28 @@ struct Solver {
         c.origin = origins[ranked[0].second];
         // eq 27's solutions are not connected (§4) and the maximisation is local:
         // it starts from every distinct solution (peaks apart by more than 1e-6).
+        std::vector<std::size_t> starts;
         double last = -1;
         for (const auto& [peak, index] : ranked) {
             if (last >= 0 && std::abs(peak - last) <= 1e-6 * last) continue;
             last = peak;
-            const MatrixXd optimised = maximise_capacity(X, Vs, candidates[index], result.capacity_dofs);
-            if (auto v = verified(X, optimised)) {
+            starts.push_back(index);
+        }
+        // Independent maximisations, on `threads` threads; the best is picked
+        // in rank order afterwards, so the result does not depend on scheduling.
+        std::vector<std::optional<MatrixXd>> optimised(starts.size());
+        std::atomic<std::size_t> next{0};
+        auto work = [&] {
+            for (std::size_t k = next++; k < starts.size(); k = next++)
+                optimised[k] = verified(system, maximise_capacity(system, Vs, candidates[starts[k]], result.capacity_dofs));
+        };
+        std::vector<std::thread> helpers;
+        for (unsigned t = 1; t < threads && starts.size() > 1; ++t) helpers.emplace_back(work);
+        work();
+        for (auto& t : helpers) t.join();
+        for (std::size_t k = 0; k < starts.size(); ++k) {
+            const std::size_t index = starts[k];
+            if (const auto& v = optimised[k]) {
                 const double p_opt =
                     worst_direction_capacity(Vs, *v, result.capacity_dofs, std::nullopt).peak_per_unit_force;
                 if (p_opt < best_peak) {
@@ -199,7 +233,7 @@ struct Solver {
         c.W = best;
         evaluate(c, Vs);
         if (!(c.residual <= eq27_tolerance)) {  // balancing can only change rounding; never emit a non-solution
-            auto v = verified(X, c.W);
+            auto v = verified(system, c.W);
             if (!v) {
                 c.reason = "the best W lost eq 27 accuracy when balanced";
                 return;
@@ -221,12 +255,12 @@ struct Solver {
         const MatrixXd I_from = from.K * from.W;
         MatrixXd I = MatrixXd::Zero(I_from.rows(), I_from.cols());
         for (Index i = 0; i < I_from.rows(); ++i) I.row(perm[static_cast<std::size_t>(i)]) = I_from.row(i);
-        const auto X = force_matrices(nominal, c.K);
+        const LinearizationSystem system = system_for(c.K);
         auto W = exact_transfer(nominal.V, c.K, I);
         if (!W) return false;
-        auto normalised = normalise_force_columns(X, *W);
+        auto normalised = normalise_force_columns(system.X(), *W);
         if (!normalised) return false;
-        auto v = verified(X, *normalised);
+        auto v = verified(system, *normalised);
         if (!v) return false;
         c.W = *v;
         c.multistart_capacity = from.multistart_capacity;
@@ -388,17 +422,28 @@ LinearizationResult solve_linearization(const model::MagneticModel& model, const
         c.K = k == 0 ? nominal.K : case_K(a, c.failed_sets);
     }
 
-    Solver solver{model, nominal, result, spec};
+    // Ψ and its Jacobian for each coil count that occurs (GiNaC: this thread).
+    std::map<Index, LinearizationProgram> programs;
+    const MatrixXd healthy_K = result.cases[0].failed_sets.empty() ? MatrixXd() : case_K(a, {});
+    auto add_program = [&](Index m) {
+        if (m > 0 && !programs.count(m))
+            programs.emplace(m, LinearizationProgram(static_cast<std::size_t>(m), model.dof_count));
+    };
+    for (const auto& c : result.cases) add_program(c.K.cols());
+    add_program(healthy_K.cols());
+
+    Solver solver{model, nominal, result, spec, programs};
+    const unsigned threads = std::min<unsigned>(2, std::max<unsigned>(1, std::thread::hardware_concurrency()));
     // With coils already failed in the spec, the healthy stator's solution is
     // the natural source of an exact transfer (eq 49-50, §5.1): solve it too.
     std::vector<MatrixXd> from_healthy;
     if (!result.cases[0].failed_sets.empty()) {
         CaseSolution healthy;
-        healthy.K = case_K(a, {});
-        solver.solve(healthy, {});
+        healthy.K = healthy_K;
+        solver.solve(healthy, {}, threads);
         if (healthy.feasible) from_healthy.push_back(healthy.K * healthy.W);
     }
-    solver.solve(result.cases[0], from_healthy);
+    solver.solve(result.cases[0], from_healthy, threads);
     result.solved_classes = 1;
     std::vector<MatrixXd> from_base = from_healthy;
     if (result.cases[0].feasible) from_base.push_back(result.cases[0].K * result.cases[0].W);
@@ -432,17 +477,19 @@ LinearizationResult solve_linearization(const model::MagneticModel& model, const
         if (representative[k] == k) to_solve.push_back(k);
     result.solved_classes += static_cast<int>(to_solve.size());
 
+    // A few cases: one at a time, each sharing out its maximisations; many
+    // cases: one per thread, which balances better.
     Progress bar(progress && case_sets.size() > 8, to_solve.size());
+    const bool case_parallel = to_solve.size() >= 2 * threads;
     std::atomic<std::size_t> next{0};
     auto worker = [&] {
         for (std::size_t t = next++; t < to_solve.size(); t = next++) {
-            solver.solve(result.cases[to_solve[t]], from_base);
+            solver.solve(result.cases[to_solve[t]], from_base, case_parallel ? 1 : threads);
             bar.step();
         }
     };
-    const unsigned threads = std::min<unsigned>(2, std::max<unsigned>(1, std::thread::hardware_concurrency()));
     std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads && to_solve.size() > 1; ++t) pool.emplace_back(worker);
+    for (unsigned t = 1; case_parallel && t < threads; ++t) pool.emplace_back(worker);
     worker();
     for (auto& t : pool) t.join();
 
@@ -455,7 +502,7 @@ LinearizationResult solve_linearization(const model::MagneticModel& model, const
         for (std::size_t i = 0; i < g.size(); ++i) inverse[static_cast<std::size_t>(g[i])] = static_cast<int>(i);
         auto& c = result.cases[k];
         if (!solver.solve_by_image(c, result.cases[representative[k]], inverse, static_cast<int>(representative[k]))) {
-            solver.solve(c, from_base);
+            solver.solve(c, from_base, threads);
             ++result.solved_classes;
         }
     }

@@ -198,7 +198,7 @@ double smoothed_peak(const Eigen::MatrixXd& Vs, const Eigen::MatrixXd& W, const 
 
 }  // namespace
 
-Eigen::MatrixXd maximise_capacity(const std::vector<Eigen::MatrixXd>& X, const Eigen::MatrixXd& Vs, Eigen::MatrixXd W,
+Eigen::MatrixXd maximise_capacity(const LinearizationSystem& system, const Eigen::MatrixXd& Vs, Eigen::MatrixXd W,
                                   const std::vector<int>& force_columns, int max_steps) {
     const Index m = W.rows(), q = W.cols();
     Capacity start = worst_direction_capacity(Vs, W, force_columns, std::nullopt);
@@ -207,6 +207,7 @@ Eigen::MatrixXd maximise_capacity(const std::vector<Eigen::MatrixXd>& X, const E
     Eigen::MatrixXd best = W;
     double best_peak = start.peak_per_unit_force;
     int steps = 0;
+    Eigen::MatrixXd J;
     // Continuation: a smooth objective first, sharpened towards the true min-max.
     const std::vector<double> schedule = {3e-2, 1e-2, 3e-3, 1e-3, 3e-4, 1e-4};
     for (double tau : schedule) {
@@ -218,14 +219,14 @@ Eigen::MatrixXd maximise_capacity(const std::vector<Eigen::MatrixXd>& X, const E
         while (steps < budget && failures < 16) {
             ++steps;
             const Eigen::VectorXd g = Eigen::Map<const Eigen::VectorXd>(G.data(), m * q);
-            const Eigen::MatrixXd J = eq27_jacobian(X, W);
+            system.jacobian(W, J);
             // Tangent part of the gradient: remove its row-space component (min-norm solve).
-            const Eigen::VectorXd tangent = g - J.completeOrthogonalDecomposition().solve(J * g);
+            const Eigen::VectorXd tangent = g - minimum_norm_solve(J, J * g);
             const double tn = tangent.norm();
             if (!(tn > 0)) break;
             if (alpha < 0) alpha = 0.01 * W.norm() / tn;
             const NewtonResult back =
-                newton_solve(X, W - alpha * Eigen::Map<const Eigen::MatrixXd>(tangent.data(), m, q), 30);
+                newton_solve(system, W - alpha * Eigen::Map<const Eigen::MatrixXd>(tangent.data(), m, q), 30);
             bool accepted = false;
             if (back.converged) {
                 const Capacity c = worst_direction_capacity(Vs, back.W, force_columns, std::nullopt);

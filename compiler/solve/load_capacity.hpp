@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "ir/actuator.hpp"
+#include "solve/bias_linearization.hpp"
 
 namespace ambc::solve {
 
@@ -66,7 +67,7 @@ double capacity_along(const Eigen::MatrixXd& Vs, const Eigen::MatrixXd& W, doubl
 // the tangent space of eq 27, are pulled back onto the manifold by the eq 72
 // iteration, and are kept only if the exact objective (eq 46) improves and
 // eq 27 still holds to its tolerance. Returns the best W found (balanced).
-Eigen::MatrixXd maximise_capacity(const std::vector<Eigen::MatrixXd>& X, const Eigen::MatrixXd& Vs, Eigen::MatrixXd W,
+Eigen::MatrixXd maximise_capacity(const LinearizationSystem& system, const Eigen::MatrixXd& Vs, Eigen::MatrixXd W,
                                   const std::vector<int>& force_columns, int max_steps = 600);
 
 }  // namespace ambc::solve

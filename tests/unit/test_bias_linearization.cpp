@@ -119,7 +119,7 @@ TEST(BiasPaperExample2, Eq52IsNearATrueLinearization) {
     const double residual = ambc::solve::eq27_residual(X, W.topRows(5));
     EXPECT_GT(residual, 1e-2);
     EXPECT_LT(residual, 2e-2);
-    const auto polished = ambc::solve::newton_solve(X, W.topRows(5));
+    const auto polished = ambc::solve::newton_solve(ambc::solve::linearization_system(X), W.topRows(5));
     EXPECT_TRUE(polished.converged);
     EXPECT_LT((polished.W - W.topRows(5)).norm(), 0.2 * W.norm());
     const double all_iron = capacity_of_pole_currents(c, W);
@@ -148,7 +148,7 @@ TEST(BiasPaperExample2, Eq53IsNotALinearization) {
     const MatrixXd K = selection(8, {4, 6, 7, 8});
     const auto X = force_matrices(c.nominal, K);
     EXPECT_GT(ambc::solve::eq27_residual(X, W), 5e-3);
-    const auto polished = ambc::solve::newton_solve(X, W);
+    const auto polished = ambc::solve::newton_solve(ambc::solve::linearization_system(X), W);
     EXPECT_FALSE(polished.converged);
     EXPECT_GT(polished.residual, 1e-3);
     const auto& lin = *compiled("radial8_alive1235").linearization;
