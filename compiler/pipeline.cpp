@@ -28,7 +28,7 @@ Compilation compile_spec_file(const std::string& path) {
         if (!problems.empty()) throw SpecError(std::move(problems));
     }
     c.electrical = derive_electrical_stage(c.model);
-    if (c.model.actuator.power_optimal) c.power_optimal = solve::solve_power_optimal(c.model, c.nominal);
+    if (c.model.actuator.power_optimal) c.power_optimal = solve::solve_power_optimal(c.model, c.nominal, c.linearization ? &*c.linearization : nullptr);
     return c;
 }
 

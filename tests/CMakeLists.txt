@@ -11,7 +11,7 @@ target_compile_definitions(ambc_unit_tests PRIVATE
 gtest_discover_tests(ambc_unit_tests DISCOVERY_TIMEOUT 60)
 
 set(AMBC_SPECS asymmetric6 radial8 radial8_fail8 radial8_fail678 radial8_alive1235 threedof horseshoe1dof quad4 thrust
-  radial8_power horseshoe1dof_power)
+  radial8_power horseshoe1dof_power radial8_fail8_power)
 
 # Golden files: a fresh `ambc compile` of every spec, run as its own process
 # (twice, so run-to-run nondeterminism shows), must equal generated/ byte for

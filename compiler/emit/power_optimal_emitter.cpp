@@ -79,6 +79,8 @@ GeneratedFile emit_power_optimal_header(const model::MagneticModel& model, const
     context.set("version", std::string(ambc::version));
     context.set("spec", a.spec_basename);
     context.set("max_residual", fmt::format("{:.2g}", t.max_residual));
+    context.set("max_force_error", fmt::format("{:.2g}", 100 * t.max_force_error));
+    context.set("interpolation_samples", std::to_string(t.interpolation_samples));
     context.set("set_count", std::to_string(t.set_count));
 
     data set_lines{data::type::list};
@@ -96,6 +98,7 @@ GeneratedFile emit_power_optimal_header(const model::MagneticModel& model, const
     switch (spec.scheme) {
         case ir::BiasScheme::nsns: bias_text = "NSNS, "; break;
         case ir::BiasScheme::nnss: bias_text = "NNSS, "; break;
+        case ir::BiasScheme::linearization: bias_text = "bias column of the bias linearization (" + a.name + "_bias.hpp), "; break;
         default: break;
     }
     bias_text += "{";

@@ -26,6 +26,12 @@ json power_optimal_json(const model::MagneticModel& model, const solve::PowerOpt
     const auto& spec = *model.actuator.power_optimal;
     json out;
     out["variables"] = "coil-set currents i [A], one per alive coil set (pole currents for independent coils)";
+    switch (spec.scheme) {
+        case ir::BiasScheme::explicit_vector: out["bias_scheme"] = "explicit"; break;
+        case ir::BiasScheme::nsns: out["bias_scheme"] = "NSNS"; break;
+        case ir::BiasScheme::nnss: out["bias_scheme"] = "NNSS"; break;
+        case ir::BiasScheme::linearization: out["bias_scheme"] = "linearization"; break;
+    }
     out["bias"] = vector_json(solution.problem.bias);
     out["weights"] = spec.weights.empty() ? json("identity") : json("spec");
     out["force_max"] = solution.table.force_max;
@@ -33,7 +39,9 @@ json power_optimal_json(const model::MagneticModel& model, const solve::PowerOpt
                     {"angles", solution.table.angles},
                     {"magnitudes", solution.table.magnitudes},
                     {"values", solution.table.values.size()},
-                    {"max_kkt_residual", solution.table.max_residual}};
+                    {"max_kkt_residual", solution.table.max_residual},
+                    {"max_force_error", solution.table.max_force_error},
+                    {"interpolation_samples", solution.table.interpolation_samples}};
     if (solution.paper)
         out["bias_linearization"] = {{"source", "power paper eq 28 (opposed horseshoes, flux half-way to saturation)"},
                                      {"current_scale_A", solution.paper->current_scale},

@@ -24,13 +24,17 @@ enum class BiasScheme {
     explicit_vector,  // one current per coil set, as written
     nsns,             // poles alternately north and south, magnitude each (paper §5)
     nnss,             // pairs of poles alternately north and south
-    linearization,    // the bias column of the bias linearization (issue 3): not available yet
+    // The bias column of the bias linearization of the spec's own coils
+    // (bias paper eq 28: c0·K·W_0 in set currents), scaled so that its largest
+    // entry is the magnitude. The solve stage computes it; the reader only
+    // checks that the spec has the linearization (iron.saturation).
+    linearization,
 };
 
 struct PowerOptimalInverse {
     BiasScheme scheme = BiasScheme::nsns;
     std::vector<GiNaC::ex> bias;              // [A], one per coil set (explicit_vector only)
-    std::optional<GiNaC::ex> bias_magnitude;  // [A], every entry's magnitude (nsns, nnss)
+    std::optional<GiNaC::ex> bias_magnitude;  // [A]: every entry's (nsns, nnss), the largest entry's (linearization)
     // Q: empty means identity; otherwise set_count × set_count, symmetric positive definite.
     std::vector<std::vector<GiNaC::ex>> weights;
     GiNaC::ex force_max;      // [N] (N·m for a rotation dof): table radius

@@ -361,10 +361,7 @@ namespace ambc::solve {
 
 namespace {
 
-struct Active {
-    Eigen::Index row;
-    double sign;
-};
+using Active = FluxLimit;
 
 // z = (i, λ, μ): residual and Jacobian of the constrained conditions.
 void constrained_system(const PowerOptimalProblem& p, const FluxMap& flux, const std::vector<Active>& active,
@@ -417,7 +414,7 @@ bool constrained_newton(const PowerOptimalProblem& p, const FluxMap& flux, const
 }  // namespace
 
 FluxLimitedRay trace_flux_limited(const PowerOptimalProblem& p, const FluxMap& flux, const VectorXd& direction,
-                                  double force_limit, int steps) {
+                                  double force_limit, int steps, const std::vector<double>& stops) {
     const Eigen::Index s = p.set_count(), k = p.dof_count();
     FluxLimitedRay out;
     std::vector<Active> active;
@@ -425,11 +422,36 @@ FluxLimitedRay trace_flux_limited(const PowerOptimalProblem& p, const FluxMap& f
     z << p.bias, VectorXd::Zero(k);
     double at = 0;
     const double step = force_limit / steps;
+    const double land = 1e-12 * force_limit;  // a stop this close is reached
+    std::size_t next_stop = 0;
     const auto ratio = [&](const VectorXd& i) { return (flux.per_current * i).cwiseAbs().maxCoeff() / flux.saturation; };
+    const auto point_here = [&](double magnitude) {
+        FluxLimitedPoint point;
+        point.magnitude = magnitude;
+        point.currents = z.head(s);
+        point.multipliers = z.segment(s, k);
+        point.flux_multipliers = z.tail(static_cast<Eigen::Index>(active.size()));
+        point.active = active;
+        return point;
+    };
     const auto record = [&](double magnitude) {
         out.magnitudes.push_back(magnitude);
         out.currents.push_back(z.head(s));
         out.max_flux_ratio = std::max(out.max_flux_ratio, ratio(z.head(s)));
+        while (next_stop < stops.size() && stops[next_stop] <= magnitude + land) {
+            if (std::abs(stops[next_stop] - magnitude) <= land) {
+                // Once more on this active set: a release just before leaves
+                // the point off by the dropped multiplier's term.
+                VectorXd exact = z;
+                if (constrained_newton(p, flux, active, magnitude * direction, exact)) {
+                    const VectorXd kept = z;
+                    z = exact;
+                    out.stop_points.push_back(point_here(magnitude));
+                    z = kept;
+                }
+            }
+            ++next_stop;
+        }
     };
     record(0);
     // Attempts one step of length ds from the current point with the current active set.
@@ -444,6 +466,7 @@ FluxLimitedRay trace_flux_limited(const PowerOptimalProblem& p, const FluxMap& f
     };
     while (at < force_limit - 1e-12 * force_limit) {
         double ds = std::min(step, force_limit - at);
+        if (next_stop < stops.size() && stops[next_stop] > at + land) ds = std::min(ds, stops[next_stop] - at);
         VectorXd next;
         bool ok = advance(ds, next);
         // Shorter steps near the end of the branch, down to a relative 1e-9.
@@ -502,8 +525,33 @@ FluxLimitedRay trace_flux_limited(const PowerOptimalProblem& p, const FluxMap& f
         record(at);
     }
     out.capacity = at;
+    out.end = point_here(at);
     for (const auto& a : active) out.active_at_end.push_back(flux.names[static_cast<std::size_t>(a.row)]);
     return out;
+}
+
+FluxLimitedCheck check_flux_limited_point(const PowerOptimalProblem& p, const FluxMap& flux, const VectorXd& force,
+                                          const FluxLimitedPoint& point) {
+    const Eigen::Index s = p.set_count(), k = p.dof_count();
+    const auto a = static_cast<Eigen::Index>(point.active.size());
+    VectorXd z(s + k + a);
+    z << point.currents, point.multipliers, point.flux_multipliers;
+    VectorXd r;
+    constrained_system(p, flux, point.active, force, z, &r, nullptr);
+    FluxLimitedCheck check;
+    const double c = current_scale(p, point.currents);
+    const double stationarity = r.head(s).lpNorm<Eigen::Infinity>() / (p.Q.lpNorm<Eigen::Infinity>() * c);
+    const double forces = r.segment(s, k).lpNorm<Eigen::Infinity>() / std::max(force.lpNorm<Eigen::Infinity>(), y_norm(p) * c * c);
+    const double held = a ? r.tail(a).lpNorm<Eigen::Infinity>() / flux.saturation : 0.0;
+    check.residual = std::max({stationarity, forces, held});
+    check.max_flux_ratio = (flux.per_current * point.currents).cwiseAbs().maxCoeff() / flux.saturation;
+    const double mu_scale = p.Q.lpNorm<Eigen::Infinity>() * point.currents.norm();
+    for (Eigen::Index q = 0; q < a; ++q) {
+        const auto& held_row = point.active[static_cast<std::size_t>(q)];
+        const double row_norm = flux.per_current.row(held_row.row).norm();
+        if (point.flux_multipliers(q) * held_row.sign < -1e-8 * mu_scale / row_norm) check.multiplier_signs = false;
+    }
+    return check;
 }
 
 }  // namespace ambc::solve

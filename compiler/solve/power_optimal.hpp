@@ -135,14 +135,47 @@ namespace ambc::solve {
 // matrix turns singular: the largest force this direction reaches within
 // B_sat on this branch. Predictor (the KKT sensitivity) and Newton corrector
 // in small steps, so every point is a KKT point of the constrained problem.
+struct FluxLimit {
+    Eigen::Index row = 0;  // into FluxMap::per_current
+    double sign = 1;       // held at sign·B_sat
+};
+
+// One point of the constrained map: a KKT point of the flux-limited problem
+// with its active set and multipliers (λ for the forces, μ for the held rows).
+struct FluxLimitedPoint {
+    double magnitude = 0;
+    Eigen::VectorXd currents;
+    Eigen::VectorXd multipliers;
+    Eigen::VectorXd flux_multipliers;
+    std::vector<FluxLimit> active;
+};
+
 struct FluxLimitedRay {
     std::vector<double> magnitudes;           // where points were taken
     std::vector<Eigen::VectorXd> currents;    // at those magnitudes
     double capacity = 0;                      // |f| where the continuation stopped
     std::vector<std::string> active_at_end;   // rows held at B_sat there
     double max_flux_ratio = 0;                // max |B|/B_sat over all points (≤ 1 + 1e-9)
+    // With `stops`: the points at those magnitudes (those below the capacity),
+    // each Newton-corrected once more on its own active set; and the last point.
+    std::vector<FluxLimitedPoint> stop_points;
+    FluxLimitedPoint end;
 };
+// `stops` (ascending) are magnitudes the continuation lands on exactly.
 FluxLimitedRay trace_flux_limited(const PowerOptimalProblem& problem, const FluxMap& flux,
-                                  const Eigen::VectorXd& direction, double force_limit, int steps);
+                                  const Eigen::VectorXd& direction, double force_limit, int steps,
+                                  const std::vector<double>& stops = {});
+
+// Relative residual of the constrained optimality conditions at a point
+// (stationarity scaled by ‖Q‖·max(‖i‖, ‖i_o‖), forces as relative_residual,
+// held rows by B_sat), and whether the multipliers have the signs of a
+// minimum (μ_r σ_r ≥ 0 up to round-off).
+struct FluxLimitedCheck {
+    double residual = 0;
+    double max_flux_ratio = 0;  // max |B|/B_sat over every row
+    bool multiplier_signs = true;
+};
+FluxLimitedCheck check_flux_limited_point(const PowerOptimalProblem& problem, const FluxMap& flux,
+                                          const Eigen::VectorXd& force, const FluxLimitedPoint& point);
 
 }  // namespace ambc::solve

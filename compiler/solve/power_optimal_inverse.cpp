@@ -64,6 +64,27 @@ VectorXd scheme_bias(const model::MagneticModel& model) {
 
 }  // namespace
 
+VectorXd linearization_bias(const model::MagneticModel& model, const LinearizationResult* linearization) {
+    const auto& spec = spec_of(model);
+    if (linearization == nullptr || linearization->cases.empty())
+        throw BiasError("bias scheme 'linearization' needs the bias linearization of this actuator, which was not solved");
+    const CaseSolution& base = linearization->cases.front();
+    if (!base.feasible)
+        throw BiasError("the spec's own coils have no bias linearization (" + base.reason +
+                        "), so there is no bias column to take: give the bias as a list of currents, NSNS or NNSS");
+    // Pole currents of the bias column (eq 28 at F = 0: I = c0 K W_0), then the
+    // set currents that drive them: S i = I has an exact solution because K
+    // is built from the coil sets.
+    const VectorXd pole_currents = base.K * base.W.col(0) * base.bias;
+    const MatrixXd set_to_pole = set_to_pole_matrix(model);
+    const VectorXd set_currents = set_to_pole.completeOrthogonalDecomposition().solve(pole_currents);
+    if ((set_to_pole * set_currents - pole_currents).norm() > 1e-10 * pole_currents.norm())
+        throw BiasError("the bias column of the bias linearization is not a combination of the coil sets' currents");
+    const double largest = set_currents.lpNorm<Eigen::Infinity>();
+    if (!(largest > 0)) throw BiasError("the bias column of the bias linearization is zero");
+    return set_currents * (to_double(*spec.bias_magnitude) / largest);
+}
+
 double diamond_angle(double y, double x) {
     // Quadrant q plus the share of |x|+|y| on the far axis: continuous, one division.
     if (x == 0 && y == 0) return 0;
@@ -101,7 +122,8 @@ std::vector<MatrixXd> set_force_matrices(const model::MagneticModel& model, cons
     return y;
 }
 
-PowerOptimalProblem power_optimal_problem(const model::MagneticModel& model, const NominalModel& nominal) {
+PowerOptimalProblem power_optimal_problem(const model::MagneticModel& model, const NominalModel& nominal,
+                                          const LinearizationResult* linearization) {
     const auto& spec = spec_of(model);
     PowerOptimalProblem p;
     p.Y = set_force_matrices(model, nominal);
@@ -117,10 +139,7 @@ PowerOptimalProblem power_optimal_problem(const model::MagneticModel& model, con
             break;
         case ir::BiasScheme::nsns:
         case ir::BiasScheme::nnss: p.bias = scheme_bias(model); break;
-        case ir::BiasScheme::linearization:
-            throw PowerOptimalError(
-                "the 'linearization' bias scheme needs the bias linearization solver (issue 3), which this build does "
-                "not have yet: give the bias explicitly or as NSNS/NNSS");
+        case ir::BiasScheme::linearization: p.bias = linearization_bias(model, linearization); break;
     }
     if (spec.weights.empty()) {
         p.Q = MatrixXd::Identity(s, s);
@@ -297,6 +316,61 @@ VectorXd interpolate_table(const PowerOptimalTable& t, const VectorXd& force) {
     return out;
 }
 
+void check_interpolation(const PowerOptimalProblem& p, PowerOptimalTable& t, int per_cell) {
+    const auto force_of = [&](const VectorXd& i) {
+        VectorXd f(p.dof_count());
+        for (Eigen::Index j = 0; j < p.dof_count(); ++j) f(j) = i.dot(p.Y[static_cast<std::size_t>(j)] * i);
+        return f;
+    };
+    double worst = 0;
+    VectorXd worst_force;
+    int samples = 0;
+    const auto sample = [&](const VectorXd& f) {
+        const double error = (force_of(interpolate_table(t, f)) - f).norm() / t.force_max;
+        ++samples;
+        if (error > worst) {
+            worst = error;
+            worst_force = f;
+        }
+    };
+    // Offsets inside a cell: never on a node, where the table is exact.
+    const auto offset = [&](int q) { return (q + 0.5) / per_cell; };
+    const double h = t.force_max / (t.magnitudes - 1);
+    if (t.dof_count == 1) {
+        for (int m = 0; m < 2 * t.magnitudes - 2; ++m)
+            for (int q = 0; q < per_cell; ++q) sample(VectorXd::Constant(1, -t.force_max + (m + offset(q)) * h));
+    } else {
+        const double cell = 4.0 / t.angles;
+        for (int a = 0; a < t.angles; ++a)
+            for (int qa = 0; qa <= per_cell; ++qa) {
+                // qa = per_cell: the node's own direction (its radial cells only).
+                const double theta = angle_of_diamond((a + (qa < per_cell ? offset(qa) : 0.0)) * cell, nullptr);
+                for (int m = 0; m < t.magnitudes - 1; ++m)
+                    for (int q = 0; q < per_cell; ++q) {
+                        const double s = (m + offset(q)) * h;
+                        VectorXd f(2);
+                        f << s * std::cos(theta), s * std::sin(theta);
+                        sample(f);
+                    }
+                // The rim, where the map is steepest.
+                VectorXd f(2);
+                f << t.force_max * std::cos(theta), t.force_max * std::sin(theta);
+                sample(f);
+            }
+    }
+    t.max_force_error = worst;
+    t.interpolation_samples = samples;
+    if (worst > table_force_tolerance) {
+        std::string where;
+        for (Eigen::Index j = 0; j < worst_force.size(); ++j)
+            where += fmt::format("{}{} {:.6g}", j ? ", " : "", p.force_names[static_cast<std::size_t>(j)], worst_force(j));
+        throw PowerOptimalError(fmt::format(
+            "the interpolated table misses the requested force by {:.3g}% of force_max at force ({}), more than the "
+            "{:.3g}% it must meet: raise 'angles' or 'magnitudes', or lower 'force_max'",
+            100 * worst, where, 100 * table_force_tolerance));
+    }
+}
+
 VectorXd PaperBiasLinearization::currents(const VectorXd& force) const {
     // Eq 28 in the paper's frame, where poles 8 and 1 straddle its x axis at
     // ∓22.5° (Figure 1): horseshoes (8,1), (2,3), (4,5), (6,7). The actuator's
@@ -349,13 +423,15 @@ std::optional<VectorXd> set_resistances(const model::MagneticModel& model) {
     return out;
 }
 
-PowerOptimalSolution solve_power_optimal(const model::MagneticModel& model, const NominalModel& nominal) {
+PowerOptimalSolution solve_power_optimal(const model::MagneticModel& model, const NominalModel& nominal,
+                                         const LinearizationResult* linearization) {
     const auto& spec = spec_of(model);
     PowerOptimalSolution out;
     try {
-        out.problem = power_optimal_problem(model, nominal);
+        out.problem = power_optimal_problem(model, nominal, linearization);
         const double force_max = to_double(spec.force_max);
         out.table = build_table(out.problem, force_max, spec.angles, spec.magnitudes);
+        check_interpolation(out.problem, out.table);
         const MatrixXd set_to_pole = set_to_pole_matrix(model);
         out.independent_from_set = nominal.K.completeOrthogonalDecomposition().solve(set_to_pole);
         out.paper = paper_bias_linearization(model, nominal);

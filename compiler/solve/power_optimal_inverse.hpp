@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "model/magnetic_model.hpp"
+#include "solve/fault_cases.hpp"
 #include "solve/nominal.hpp"
 #include "solve/power_optimal.hpp"
 
@@ -22,9 +23,19 @@ Eigen::MatrixXd set_to_pole_matrix(const model::MagneticModel& model);
 // Y_j = −(V S)' D_j (V S) with S = set_to_pole: F_j = i'Y_j i in set currents.
 std::vector<Eigen::MatrixXd> set_force_matrices(const model::MagneticModel& model, const NominalModel& nominal);
 
+// Bias scheme `linearization`: the bias column of the base case's bias
+// linearization (pole currents c0·K·W_0, eq 28 at F = 0) in coil-set
+// currents, scaled so that its largest entry is the spec's magnitude. It makes
+// no force (W'X_jW has a zero [0, 0] entry, eq 27) and H has full rank (the
+// [0, j] entries are 1/2), so eq 10-11 hold by construction; check_bias
+// checks them anyway. Throws BiasError when the base case has no linearization.
+Eigen::VectorXd linearization_bias(const model::MagneticModel& model, const LinearizationResult* linearization);
+
 // The spec's bias, weighting and the force matrices. Throws
 // PowerOptimalError for a bias scheme the actuator has no meaning for.
-PowerOptimalProblem power_optimal_problem(const model::MagneticModel& model, const NominalModel& nominal);
+// `linearization` is needed for the `linearization` bias scheme only.
+PowerOptimalProblem power_optimal_problem(const model::MagneticModel& model, const NominalModel& nominal,
+                                          const LinearizationResult* linearization = nullptr);
 
 // Pole and iron-segment flux densities per set current [T/A]; empty
 // (saturation 0) when the spec gives no B_sat.
@@ -49,7 +60,21 @@ struct PowerOptimalTable {
     int magnitudes = 0;  // M
     std::vector<double> values;  // flattened as described above, sets fastest
     double max_residual = 0;     // worst relative residual of eq 14 over the nodes
+    // Dense check of the interpolant (check_interpolation): worst |F(i(f)) − f|
+    // over force_max, on a grid of `interpolation_samples` forces between the nodes.
+    double max_force_error = 0;
+    int interpolation_samples = 0;
 };
+
+// The accuracy bound on the emitted table: the force of the
+// interpolated currents within 0.1% of force_max of the force asked for.
+inline constexpr double table_force_tolerance = 1e-3;
+
+// Samples the interpolant `per_cell` times per cell and direction (cell
+// interiors and edges, never only nodes) and records the worst force error in
+// the table; throws PowerOptimalError naming the force when it exceeds
+// table_force_tolerance, so no table out of its accuracy is emitted.
+void check_interpolation(const PowerOptimalProblem& problem, PowerOptimalTable& table, int per_cell = 4);
 
 // D(y, x) in [0, 4) and its inverse θ(D) (with dθ/dD when asked).
 double diamond_angle(double y, double x);
@@ -120,6 +145,7 @@ struct PowerOptimalSolution {
 // Everything above for the spec's `inverse:`; throws SpecError pointing at it
 // when the bias fails eq 10-11, a fold stops the continuation inside the
 // force range, or the actuator has more than two dofs (no table layout yet).
-PowerOptimalSolution solve_power_optimal(const model::MagneticModel& model, const NominalModel& nominal);
+PowerOptimalSolution solve_power_optimal(const model::MagneticModel& model, const NominalModel& nominal,
+                                         const LinearizationResult* linearization = nullptr);
 
 }  // namespace ambc::solve

@@ -1225,10 +1225,14 @@ private:
         if (*name == "NSNS") inverse.scheme = ir::BiasScheme::nsns;
         else if (*name == "NNSS") inverse.scheme = ir::BiasScheme::nnss;
         else if (*name == "linearization") {
-            error(location(*scheme),
-                  "bias scheme 'linearization' is not available yet (it needs the bias linearization solver): give the "
-                  "bias as a list of currents, NSNS or NNSS");
-            return false;
+            inverse.scheme = ir::BiasScheme::linearization;
+            // Iron is read before the inverse; the linearization exists exactly when B_sat does.
+            if (!actuator_.iron.saturation) {
+                error(location(*scheme),
+                      "bias scheme 'linearization' takes the bias column of the bias linearization, which needs "
+                      "iron: saturation (B_sat)");
+                return false;
+            }
         } else {
             error(location(*scheme), "expected 'NSNS', 'NNSS' or 'linearization' for 'scheme', got '" + *name + "'");
             return false;

@@ -8,7 +8,9 @@
 // minimising (i - i_o)'Q(i - i_o) subject to force(i) = f (eq 9), on the
 // branch traced by continuation from i = i_o at f = 0 (eq 15). Every table
 // node is a Newton-corrected KKT point (eq 14; worst relative residual
-// 4e-16).
+// 4e-16). The force of the interpolated currents, checked at
+// 256 forces between the nodes, is within 0.0059% of force_max of
+// the force asked for (the compiler refuses a table above 0.1%).
 //
 // Coil sets (2), the amplifier currents i [A]:
 //   i[0]: pole coils +1 -2

@@ -1,4 +1,4 @@
-# expect: 14:47: error: bias scheme 'linearization' is not available yet (it needs the bias linearization solver): give the bias as a list of currents, NSNS or NNSS
+# expect: 14:47: error: bias scheme 'linearization' takes the bias column of the bias linearization, which needs iron: saturation (B_sat)
 name: bad_inverse
 parameters: {g0: 1.0e-3, A: 1.0e-4, N: 100}
 dofs: [x]

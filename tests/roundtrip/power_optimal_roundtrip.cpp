@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "horseshoe1dof_power/horseshoe1dof_power_power_optimal.hpp"
+#include "radial8_fail8_power/radial8_fail8_power_power_optimal.hpp"
 #include "radial8_power/radial8_power_power_optimal.hpp"
 
 namespace {
@@ -44,6 +45,30 @@ TEST(PowerOptimalRoundTrip, EightPoleZeroForceIsTheBiasAndFloatAgrees) {
     const auto clamped = ambc::radial8_power::force(po::currents_optimal<double>({{3 * po::force_max<double>, 0.0}}),
                                                     ambc::radial8_power::nominal_position<double>);
     EXPECT_NEAR(clamped[0], po::force_max<double>, 1e-3 * po::force_max<double>);
+}
+
+TEST(PowerOptimalRoundTrip, LinearizationBiasMakesNoForceAndTheTableHolds) {
+    // Bias scheme `linearization`: at zero force the emitted currents are the
+    // bias, and the base header's force() of them is zero; over the range the
+    // interpolated currents make the force asked for within 0.1% of force_max.
+    namespace r8 = ambc::radial8_fail8_power;
+    namespace po = r8::power_optimal;
+    const auto at_zero = po::currents_optimal<double>({{0.0, 0.0}});
+    const auto zero = r8::force(at_zero, r8::nominal_position<double>);
+    const auto unit = r8::force(po::currents_optimal<double>({{po::force_max<double>, 0.0}}), r8::nominal_position<double>);
+    EXPECT_LT(std::hypot(zero[0], zero[1]), 1e-12 * std::hypot(unit[0], unit[1]));
+    const auto sets = po::set_currents_optimal<double>({{0.0, 0.0}});
+    for (std::size_t c = 0; c < po::set_count; ++c) EXPECT_NEAR(sets[c], po::bias<double>[c], 1e-12);
+    const double fmax = po::force_max<double>;
+    double worst = 0;
+    for (int a = 0; a < 720; ++a)
+        for (int m = 0; m <= 60; ++m) {
+            const double theta = (a + 0.23) * 3.14159265358979323846 / 360, s = fmax * m / 60.0;
+            const r8::Position<double> f{{s * std::cos(theta), s * std::sin(theta)}};
+            const auto made = r8::force(po::currents_optimal(f), r8::nominal_position<double>);
+            worst = std::max(worst, std::hypot(made[0] - f[0], made[1] - f[1]) / fmax);
+        }
+    EXPECT_LT(worst, 1e-3);
 }
 
 TEST(PowerOptimalRoundTrip, OneDofCoversPlusAndMinusForceMax) {
