@@ -1,9 +1,11 @@
 // The emitted power-optimal inverse of radial8_power: currents_optimal(force)
-// per call, beside the base header's force() (the baseline, same run) and
-// beside solving eq 14 online by Newton; and building the table at 360 angles
-// × 100 magnitudes (CVODE continuation + Newton + KKT derivatives).
+// per call, beside the base header's force() (the baseline, same run), beside
+// the previous version of the look-up (a copy below, same table, same
+// forces) and beside solving eq 14 online by Newton; and building the
+// table at 360 angles × 100 magnitudes (CVODE continuation + Newton + KKT
+// derivatives).
 //
-//   ./build/bench/bench_power_optimal
+//   ./build/bench/bench_power_optimal --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <array>
@@ -52,6 +54,68 @@ void BM_CurrentsOptimal(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_CurrentsOptimal);
+
+// The previous emitted look-up, verbatim: diamond angle by nested branches
+// (time depending on the force's quadrant), the magnitude divided by the
+// step, indices converted straight to std::size_t.
+namespace previous {
+
+template <typename T>
+T diamond_angle(T y, T x) {
+    if (y >= T(0)) {
+        if (x >= T(0)) {
+            const T sum = x + y;
+            return sum > T(0) ? y / sum : T(0);
+        }
+        return T(1) - x / (y - x);
+    }
+    if (x < T(0)) return T(2) - y / (-x - y);
+    return T(3) + x / (x - y);
+}
+
+template <typename T, std::size_t Sets, std::size_t Angles, std::size_t Magnitudes>
+std::array<T, Sets> hermite_polar(const std::array<T, Angles * Magnitudes * 4 * Sets>& table, T step, T f1, T f2) {
+    constexpr T cells_per_quadrant = T(Angles / 4);
+    T u = diamond_angle(f2, f1) * cells_per_quadrant;
+    if (!(u > T(0))) u = T(0);
+    std::size_t a = static_cast<std::size_t>(u);
+    if (a > Angles - 1) a = Angles - 1;
+    const std::size_t a1 = a + 1 == Angles ? 0 : a + 1;
+    T v = std::sqrt(f1 * f1 + f2 * f2) / step;
+    if (!(v > T(0))) v = T(0);
+    if (v > T(Magnitudes - 1)) v = T(Magnitudes - 1);
+    std::size_t m = static_cast<std::size_t>(v);
+    if (m > Magnitudes - 2) m = Magnitudes - 2;
+    const auto wr = ambc::detail::hermite_weights(v - static_cast<T>(m));
+    const auto wt = ambc::detail::hermite_weights(u - static_cast<T>(a));
+    std::array<T, Sets> out{};
+    const auto corner = [&](std::size_t angle, std::size_t magnitude, T r_value, T r_slope, T t_value, T t_slope) {
+        const T* node = table.data() + (angle * Magnitudes + magnitude) * 4 * Sets;
+        ambc::detail::accumulate(out, node, r_value * t_value);
+        ambc::detail::accumulate(out, node + Sets, r_slope * t_value);
+        ambc::detail::accumulate(out, node + 2 * Sets, r_value * t_slope);
+        ambc::detail::accumulate(out, node + 3 * Sets, r_slope * t_slope);
+    };
+    corner(a, m, wr.value0, wr.slope0, wt.value0, wt.slope0);
+    corner(a, m + 1, wr.value1, wr.slope1, wt.value0, wt.slope0);
+    corner(a1, m, wr.value0, wr.slope0, wt.value1, wt.slope1);
+    corner(a1, m + 1, wr.value1, wr.slope1, wt.value1, wt.slope1);
+    return out;
+}
+
+}  // namespace previous
+
+void BM_CurrentsOptimalPrevious(benchmark::State& state) {
+    const auto forces = sample_forces();
+    const double step = po::force_max<double> / static_cast<double>(po::magnitude_count - 1);
+    std::size_t k = 0;
+    for (auto _ : state) {
+        const auto& f = forces[k++ & (sample_count - 1)];
+        benchmark::DoNotOptimize(previous::hermite_polar<double, r8::coil_count, po::angle_count, po::magnitude_count>(
+            po::table<double>, step, f[0], f[1]));
+    }
+}
+BENCHMARK(BM_CurrentsOptimalPrevious);
 
 void BM_CurrentsOptimalFloat(benchmark::State& state) {
     const auto forces = sample_forces();

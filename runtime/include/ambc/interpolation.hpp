@@ -31,17 +31,26 @@ constexpr HermiteWeights<T> hermite_weights(T t) noexcept {
 
 // The diamond angle of (x, y): quadrant number plus the far axis's share of
 // |x| + |y|, in [0, 4); continuous and monotone in the angle, one division.
+// Written with selects, not nested branches, so that the time of a call does
+// not depend on the quadrant of the force (a control loop's worst case is
+// its budget).
 template <typename T>
 constexpr T diamond_angle(T y, T x) noexcept {
-    if (y >= T(0)) {
-        if (x >= T(0)) {
-            const T sum = x + y;
-            return sum > T(0) ? y / sum : T(0);
-        }
-        return T(1) - x / (y - x);
-    }
-    if (x < T(0)) return T(2) - y / (-x - y);
-    return T(3) + x / (x - y);
+    const bool x_negative = x < T(0), y_negative = y < T(0);
+    const T ax = x_negative ? -x : x, ay = y_negative ? -y : y;
+    const T sum = ax + ay;
+    // Quadrants 0 and 2 measure from the x axis (share of |y|), 1 and 3 from the y axis.
+    const bool odd = x_negative != y_negative;
+    const T far = odd ? ax : ay;
+    const T quadrant = T(y_negative ? 2 : 0) + T(odd ? 1 : 0);
+    return quadrant + (sum > T(0) ? far / sum : T(0));
+}
+
+// floor(v) for 0 <= v < 2^31 as an index: the conversion through int is one
+// instruction, where one straight to std::size_t is a branchy sequence on x86-64.
+template <typename T>
+constexpr std::size_t cell_index(T v) noexcept {
+    return static_cast<std::size_t>(static_cast<int>(v));
 }
 
 template <typename T, std::size_t N>
@@ -55,10 +64,10 @@ constexpr void accumulate(std::array<T, N>& out, const T* entry, T weight) noexc
 template <typename T, std::size_t Sets, std::size_t Nodes>
 constexpr std::array<T, Sets> hermite_line(const std::array<T, Nodes * 2 * Sets>& table, T x_min, T step, T x) noexcept {
     static_assert(Nodes >= 2, "a line table needs two nodes");
-    T v = (x - x_min) / step;
+    T v = (x - x_min) * (T(1) / step);
     if (!(v > T(0))) v = T(0);  // also catches NaN
     if (v > T(Nodes - 1)) v = T(Nodes - 1);
-    std::size_t m = static_cast<std::size_t>(v);
+    std::size_t m = detail::cell_index(v);
     if (m > Nodes - 2) m = Nodes - 2;
     const auto w = detail::hermite_weights(v - static_cast<T>(m));
     std::array<T, Sets> out{};
@@ -72,6 +81,9 @@ constexpr std::array<T, Sets> hermite_line(const std::array<T, Nodes * 2 * Sets>
 
 // (f1, f2) in polar form: magnitude clamped to s_max = (Magnitudes−1)·h,
 // direction kept. Bicubic Hermite in (s, D), periodic in D.
+// The angle's division and the magnitude's square root do not depend on each
+// other, and 1/step is a constant of the table (a multiply, not a second
+// division after the square root).
 template <typename T, std::size_t Sets, std::size_t Angles, std::size_t Magnitudes>
 inline std::array<T, Sets> hermite_polar(const std::array<T, Angles * Magnitudes * 4 * Sets>& table, T step, T f1,
                                          T f2) noexcept {
@@ -80,14 +92,14 @@ inline std::array<T, Sets> hermite_polar(const std::array<T, Angles * Magnitudes
     constexpr T cells_per_quadrant = T(Angles / 4);
     T u = detail::diamond_angle(f2, f1) * cells_per_quadrant;
     if (!(u > T(0))) u = T(0);
-    std::size_t a = static_cast<std::size_t>(u);
+    std::size_t a = detail::cell_index(u);
     if (a > Angles - 1) a = Angles - 1;
     const std::size_t a1 = a + 1 == Angles ? 0 : a + 1;
 
-    T v = std::sqrt(f1 * f1 + f2 * f2) / step;
+    T v = std::sqrt(f1 * f1 + f2 * f2) * (T(1) / step);
     if (!(v > T(0))) v = T(0);
     if (v > T(Magnitudes - 1)) v = T(Magnitudes - 1);
-    std::size_t m = static_cast<std::size_t>(v);
+    std::size_t m = detail::cell_index(v);
     if (m > Magnitudes - 2) m = Magnitudes - 2;
 
     const auto wr = detail::hermite_weights(v - static_cast<T>(m));
