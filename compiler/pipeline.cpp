@@ -4,14 +4,24 @@
 #include "emit/bias_emitter.hpp"
 #include "emit/json_report.hpp"
 #include "emit/power_optimal_emitter.hpp"
+#include "solve/degeneracy.hpp"
+#include "solve/dynamics_check.hpp"
 #include "spec/spec_reader.hpp"
 
 namespace ambc {
 
+solve::NominalModel derive_checked_nominal(const model::MagneticModel& model) {
+    solve::check_coils_make_flux(model);
+    solve::check_gaps_at_nominal(model);
+    solve::NominalModel nominal = solve::evaluate_nominal(model);
+    solve::check_forces(model, nominal);
+    return nominal;
+}
+
 Compilation compile_spec_file(const std::string& path) {
     Compilation c;
     c.model = model::derive(spec::read_spec_file(path));
-    c.nominal = solve::evaluate_nominal(c.model);
+    c.nominal = derive_checked_nominal(c.model);
     if (const auto& lin = c.model.actuator.linearization) {
         c.linearization = solve::solve_linearization(c.model, c.nominal);
         // A failure set the user listed must be linearizable: an approximation
@@ -38,6 +48,7 @@ std::optional<ElectricalStage> derive_electrical_stage(const model::MagneticMode
     stage.model = model::derive_electrical(model);
     stage.numbers = solve::evaluate_electrical(model, stage.model);
     stage.dynamics = solve::build_dynamics(model, stage.numbers);
+    solve::verify_dynamics(model, stage);
     return stage;
 }
 

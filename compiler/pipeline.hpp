@@ -34,6 +34,11 @@ struct Compilation {
 // The electrical stage of a derived model (nullopt without an amplifier).
 std::optional<ElectricalStage> derive_electrical_stage(const model::MagneticModel& model);
 
+// The numbers at the nominal position, after the checks of solve/degeneracy.hpp:
+// throws SpecError naming the circuit, coil set, pole or dof that makes the
+// model singular or undefined there.
+solve::NominalModel derive_checked_nominal(const model::MagneticModel& model);
+
 // Throws SpecError for anything wrong with the spec.
 Compilation compile_spec_file(const std::string& path);
 

@@ -21,7 +21,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (actuator.poles.size() <= 8 && actuator.dofs.size() <= 3) {
             ambc::Compilation compilation;
             compilation.model = ambc::model::derive(actuator);
-            compilation.nominal = ambc::solve::evaluate_nominal(compilation.model);
+            compilation.nominal = ambc::derive_checked_nominal(compilation.model);
             (void)ambc::generate_files(compilation);
         }
     } catch (const ambc::SpecError&) {

@@ -39,6 +39,16 @@ if(leftovers)
   message(FATAL_ERROR "temporary files left behind: ${leftovers}")
 endif()
 
+# An error found only after derivation (no current pushes the dof) is a spec
+# error too: exit 2, file:line:col at the dof, nothing written.
+expect_run(2 ${AMBC} compile ${SOURCE_DIR}/tests/bad/dof_forces_cancel.yaml -o ${WORK_DIR}/out_singular)
+if(NOT last_err MATCHES "dof_forces_cancel.yaml:3:8: error: no current makes a force on dof 'x'")
+  message(FATAL_ERROR "unexpected diagnostic: ${last_err}")
+endif()
+if(EXISTS ${WORK_DIR}/out_singular)
+  message(FATAL_ERROR "a singular spec's compile created ${WORK_DIR}/out_singular")
+endif()
+
 # compile into a path that cannot be a directory: exit 1, a message, no crash.
 file(WRITE ${WORK_DIR}/not_a_dir "")
 expect_run(1 ${AMBC} compile ${SOURCE_DIR}/specs/radial8.yaml -o ${WORK_DIR}/not_a_dir)

@@ -352,8 +352,17 @@ ActuatorDynamics build_dynamics(const model::MagneticModel& model, const Electri
     if (k0 > 0) {
         const Eigen::MatrixXd M = U0.transpose() * Hk * U0;
         Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
-        if (!lu.isInvertible())
-            throw std::runtime_error("the zero-inductance current modes have no resistance (R + R0 G_I(inf) singular)");
+        if (!lu.isInvertible()) {
+            // Name the coil sets the undetermined modes run through.
+            std::string sets;
+            for (Eigen::Index c = 0; c < m; ++c)
+                if (U0.row(c).cwiseAbs().maxCoeff() > 1e-9)
+                    sets += (sets.empty() ? "" : ", ") + std::to_string(model.coils.alive_sets[static_cast<std::size_t>(c)] + 1);
+            throw SpecError(el.amplifier.current_gain.where,
+                            "the amplifier's current feedback cancels the coil resistance (R + R0 G_I(inf) = 0) in a "
+                            "current mode of coil sets " + sets +
+                                " that has no inductance (eq 30): that mode's current is undetermined");
+        }
         const Eigen::MatrixXd wx = lu.solve(U0.transpose() * (Sx - Hk * Ur * Zsel));
         const Eigen::MatrixXd wu = lu.solve(U0.transpose() * Su);
         Ix += U0 * wx;

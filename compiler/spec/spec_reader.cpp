@@ -875,7 +875,14 @@ private:
                 pole.gap = *gap;
                 gap_ok = true;
                 if (depends_on_dof(*gap)) {
-                    check_positive(at_nominal(*gap), keys.gap->where, owner, "gap", "m", " at the nominal position");
+                    // A gap like 1/x is fine as an expression but has no value
+                    // where x is nominal; GiNaC says so by throwing.
+                    std::string undefined;
+                    const auto nominal_gap = at_nominal(*gap, undefined);
+                    if (nominal_gap)
+                        check_positive(*nominal_gap, keys.gap->where, owner, "gap", "m", " at the nominal position");
+                    else
+                        error(keys.gap->where, "gap of " + owner + " is undefined at the nominal position (" + undefined + ")");
                 } else {
                     error(keys.gap->where, "gap of " + owner + " depends on no dof: it can produce no force");
                 }
@@ -917,10 +924,21 @@ private:
         return std::any_of(actuator_.dofs.begin(), actuator_.dofs.end(), [&](const ir::Dof& d) { return e.has(d.symbol); });
     }
 
-    [[nodiscard]] ex at_nominal(const ex& e) const {
+    // nullopt, with the reason, when substituting the nominal position throws
+    // (a division by zero, log(0), ...).
+    [[nodiscard]] std::optional<ex> at_nominal(const ex& e, std::string& why_undefined) const {
         GiNaC::exmap nominal;
         for (const auto& dof : actuator_.dofs) nominal[dof.symbol] = dof.nominal;
-        return e.subs(nominal);
+        try {
+            return e.subs(nominal);
+        } catch (const std::exception& failure) {
+            // GiNaC says "power::eval(): division by zero", "log_eval(): log(0)",
+            // "tan_eval(): simple pole": keep what follows the function's name.
+            std::string what = failure.what();
+            if (const auto colon = what.find("(): "); colon != std::string::npos) what = what.substr(colon + 4);
+            why_undefined = what.find("pole") != std::string::npos ? "a function at its pole, e.g. tan(pi/2)" : what;
+            return std::nullopt;
+        }
     }
 
     // ---- iron, circuits, coils -------------------------------------------

@@ -10,6 +10,7 @@
 
 #include "spec/expression_parser.hpp"
 #include "spec/spec_reader.hpp"
+#include "pipeline.hpp"
 
 namespace {
 
@@ -457,8 +458,10 @@ TEST(SpecReaderBadSpecs, EachGivesTheDiagnosticItsFirstLineExpects) {
         }
         const std::string expected = first_line.substr(prefix.size());
         try {
-            (void)ambc::spec::read_spec_file(path.string());
-            ADD_FAILURE() << "read without error; expected " << expected;
+            // The whole compile, not the reader alone: some errors (a coil set
+            // that makes no flux, a dof no current pushes) need the derived model.
+            (void)ambc::compile_spec_file(path.string());
+            ADD_FAILURE() << "compiled without error; expected " << expected;
         } catch (const SpecError& e) {
             ASSERT_FALSE(e.diagnostics().empty());
             EXPECT_EQ(position_and_message(e.diagnostics().front()), expected) << e.what();

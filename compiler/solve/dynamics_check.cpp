@@ -1,0 +1,300 @@
+#include "solve/dynamics_check.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <vector>
+
+#include "solve/nominal.hpp"
+
+namespace ambc::solve {
+
+namespace {
+
+using cd = std::complex<double>;
+using Eigen::Index;
+using Eigen::MatrixXcd;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+constexpr double two_pi = 6.283185307179586476925286766559;
+
+// Largest entry of |a − b| against the larger of the two, "" when within tolerance.
+std::string compare(const MatrixXd& computed, const MatrixXd& reference, double tolerance, const std::string& what) {
+    if (computed.rows() != reference.rows() || computed.cols() != reference.cols())
+        return fmt::format("{} has shape {}x{}, expected {}x{}", what, computed.rows(), computed.cols(), reference.rows(),
+                           reference.cols());
+    if (computed.size() == 0) return "";
+    if (!computed.allFinite()) return what + " has an entry that is not finite";
+    const double scale = std::max(computed.cwiseAbs().maxCoeff(), reference.cwiseAbs().maxCoeff());
+    const double error = (computed - reference).cwiseAbs().maxCoeff();
+    if (error <= tolerance * scale) return "";
+    return fmt::format("{} differs from its independent value by {:.3g} relative", what, error / scale);
+}
+
+// The magnetic circuit of eq 4 solved numerically at one (q, I_s): the
+// loop-law rows R_a φ_a − R_b φ_b = N_a I_a − N_b I_b and Σ φ = 0 per circuit.
+class LoopLawModel {
+public:
+    LoopLawModel(const model::MagneticModel& model, const model::ElectricalModel& electrical)
+        : model_(model), C_(to_double(electrical.C, {})) {
+        const auto n = static_cast<Index>(model.pole_count);
+        area_.resize(n);
+        turns_.resize(n);
+        for (Index j = 0; j < n; ++j) {
+            area_(j) = to_double(model.actuator.poles[static_cast<std::size_t>(j)].area);
+            turns_(j) = to_double(model.actuator.poles[static_cast<std::size_t>(j)].turns);
+        }
+    }
+
+    struct State {
+        VectorXd linkage;  // per circuit
+        VectorXd force;    // per dof
+    };
+
+    [[nodiscard]] State at(const VectorXd& q, const VectorXd& circuit_currents) const {
+        const auto n = static_cast<Index>(model_.pole_count);
+        const auto p = static_cast<Index>(model_.dof_count);
+        GiNaC::exmap point;
+        for (Index k = 0; k < p; ++k) point[model_.position[static_cast<std::size_t>(k)]] = GiNaC::numeric(q(k));
+        VectorXd g(n);
+        MatrixXd dg(p, n);
+        for (Index j = 0; j < n; ++j) {
+            g(j) = to_double(model_.gaps[static_cast<std::size_t>(j)].subs(point));
+            for (Index k = 0; k < p; ++k)
+                dg(k, j) = to_double(model_.gap_gradient[static_cast<std::size_t>(k)][static_cast<std::size_t>(j)].subs(point));
+        }
+        const VectorXd I = C_ * circuit_currents;
+        VectorXd phi = VectorXd::Zero(n);
+        for (const auto& circuit : model_.actuator.circuits) {
+            const auto size = static_cast<Index>(circuit.poles.size());
+            MatrixXd R = MatrixXd::Zero(size, size);
+            VectorXd rhs = VectorXd::Zero(size);
+            for (Index t = 0; t + 1 < size; ++t) {
+                const int a = circuit.poles[static_cast<std::size_t>(t)], b = circuit.poles[static_cast<std::size_t>(t + 1)];
+                R(t, t) = g(a) / (mu0_ * area_(a));
+                R(t, t + 1) = -g(b) / (mu0_ * area_(b));
+                rhs(t) = turns_(a) * I(a) - turns_(b) * I(b);
+            }
+            R.row(size - 1).setOnes();
+            const VectorXd local = R.fullPivLu().solve(rhs);
+            for (Index t = 0; t < size; ++t) phi(circuit.poles[static_cast<std::size_t>(t)]) = local(t);
+        }
+        const VectorXd B = phi.cwiseQuotient(area_);
+        State s;
+        s.force = -(dg * (area_.cwiseProduct(B).cwiseProduct(B) / (2 * mu0_)));
+        s.linkage = C_.transpose() * turns_.cwiseProduct(phi);
+        return s;
+    }
+
+private:
+    const model::MagneticModel& model_;
+    MatrixXd C_;
+    VectorXd area_, turns_;
+    double mu0_ = to_double(4 * GiNaC::Pi / GiNaC::numeric(10000000));
+};
+
+// L, E, K_i, K_x by central differences of the loop-law model. λ is linear and
+// F quadratic in the currents, so the current differences are exact up to
+// round-off; position steps move the nearest gap by 1e-5 of itself.
+std::string check_linearisation(const model::MagneticModel& model, const ElectricalStage& stage) {
+    const auto& e = stage.numbers;
+    const LoopLawModel eq4(model, stage.model);
+    const auto ms = e.L.rows();
+    const auto p = static_cast<Index>(model.dof_count);
+    VectorXd q0(p);
+    for (Index k = 0; k < p; ++k) q0(k) = to_double(model.nominal.at(model.position[static_cast<std::size_t>(k)]));
+    const VectorXd i0 = e.bias;
+
+    MatrixXd L(ms, ms), Ki(p, ms), E(ms, p), Kx(p, p);
+    const double hi = std::max(1.0, i0.size() ? i0.cwiseAbs().maxCoeff() : 0.0);
+    for (Index c = 0; c < ms; ++c) {
+        VectorXd up = i0, down = i0;
+        up(c) += hi;
+        down(c) -= hi;
+        const auto a = eq4.at(q0, up), b = eq4.at(q0, down);
+        L.col(c) = (a.linkage - b.linkage) / (2 * hi);
+        Ki.col(c) = (a.force - b.force) / (2 * hi);
+    }
+    for (Index l = 0; l < p; ++l) {
+        double reach = 0.0, nearest = std::numeric_limits<double>::infinity();  // largest |dg/dq_l|, smallest gap
+        for (std::size_t j = 0; j < model.pole_count; ++j) {
+            reach = std::max(reach, std::abs(to_double(model.gap_gradient[static_cast<std::size_t>(l)][j].subs(model.nominal))));
+            nearest = std::min(nearest, to_double(model.gaps[j].subs(model.nominal)));
+        }
+        const double h = reach > 0.0 ? 1e-5 * nearest / reach : 1e-9;
+        VectorXd up = q0, down = q0;
+        up(l) += h;
+        down(l) -= h;
+        const auto a = eq4.at(up, i0), b = eq4.at(down, i0);
+        E.col(l) = (a.linkage - b.linkage) / (2 * h);
+        Kx.col(l) = -(a.force - b.force) / (2 * h);
+    }
+    for (const auto& problem : {compare(e.L, L, 1e-8, "the inductance matrix L"), compare(e.Ki, Ki, 1e-8, "K_i"),
+                                compare(e.E, E, 1e-6, "the back-EMF matrix E"), compare(e.Kx, Kx, 1e-6, "K_x")})
+        if (!problem.empty()) return problem + " (central differences of eq 4-5 and 13 at the operating point)";
+    return "";
+}
+
+MatrixXcd response(const StateSpace& m, cd s) {
+    const auto n = m.A.rows();
+    if (n == 0) return m.D.cast<cd>();
+    const MatrixXcd resolvent = s * MatrixXcd::Identity(n, n) - m.A.cast<cd>();
+    return m.C.cast<cd>() * resolvent.fullPivLu().solve(m.B.cast<cd>()) + m.D.cast<cd>();
+}
+
+// Frequencies [rad/s] spanning the model's poles, two decades beyond each end.
+std::vector<double> frequencies(const std::vector<cd>& model_poles) {
+    double low = std::numeric_limits<double>::infinity(), high = 0.0;
+    for (const auto& pole : model_poles) {
+        const double w = std::abs(pole);
+        if (w <= 0.0) continue;
+        low = std::min(low, w);
+        high = std::max(high, w);
+    }
+    if (high == 0.0) low = high = 1e3;
+    low = std::max(low / 100, 1e-3);
+    high = std::min(high * 100, 1e10);
+    std::vector<double> result;
+    constexpr int points = 13;
+    // An irrational offset of the grid keeps it off any pole that sits on a round frequency.
+    for (int i = 0; i < points; ++i) result.push_back(low * std::pow(high / low, (i + 0.37) / points));
+    return result;
+}
+
+// Each column of `computed` against `direct`, the outputs split into blocks of
+// one unit (forces, currents, positions) so that a small one is not hidden by a large one.
+std::string compare_response(const MatrixXcd& computed, const MatrixXcd& direct, const std::vector<Index>& block_rows,
+                             const std::vector<std::string>& inputs, const std::vector<std::string>& outputs, double w,
+                             const std::string& model_name) {
+    constexpr double tolerance = 1e-6;
+    Index first = 0;
+    for (Index rows : block_rows) {
+        double block_scale = 0.0;
+        for (Index c = 0; c < direct.cols(); ++c) block_scale = std::max(block_scale, direct.block(first, c, rows, 1).norm());
+        for (Index c = 0; c < direct.cols(); ++c) {
+            const double reference = direct.block(first, c, rows, 1).norm();
+            const double error = (computed.block(first, c, rows, 1) - direct.block(first, c, rows, 1)).norm();
+            if (!(error <= tolerance * std::max(reference, 1e-9 * block_scale))) {  // NaN fails too
+                Index worst = 0;
+                const Eigen::VectorXcd difference = computed.block(first, c, rows, 1) - direct.block(first, c, rows, 1);
+                difference.cwiseAbs().maxCoeff(&worst);
+                return fmt::format("the {} state space's response from {} to {} at {:.6g} Hz differs from the coil "
+                                   "equations solved directly by {:.3g} relative",
+                                   model_name, inputs[static_cast<std::size_t>(c)],
+                                   outputs[static_cast<std::size_t>(first + worst)], w / two_pi,
+                                   error / std::max(reference, 1e-300));
+            }
+        }
+        first += rows;
+    }
+    return "";
+}
+
+std::string check_frequency_responses(const model::MagneticModel& model, const ElectricalStage& stage) {
+    const auto& e = stage.numbers;
+    const auto& d = stage.dynamics;
+    const auto m = e.L.rows();
+    const auto p = static_cast<Index>(model.dof_count);
+    const MatrixXcd I_m = MatrixXcd::Identity(m, m);
+    for (double w : frequencies(d.actuator_poles)) {
+        const cd s(0.0, w);
+        const cd ge = d.eddy ? d.eddy->lag(s) : cd(1.0);
+        const cd gv = d.voltage_gain(s), gi = d.current_gain(s);
+        const MatrixXcd M = s * ge * e.L.cast<cd>() + e.R.cast<cd>() + d.sense_resistance * gi * I_m;
+        const auto lu = M.fullPivLu();
+        MatrixXcd direct = MatrixXcd::Zero(p + m, m + 2 * p);
+        const MatrixXcd from_vref = lu.solve(gv * I_m);
+        const MatrixXcd from_velocity = lu.solve(-ge * e.E.cast<cd>());
+        direct.block(p, 0, m, m) = from_vref;
+        direct.block(0, 0, p, m) = ge * e.Ki.cast<cd>() * from_vref;
+        direct.block(0, m, p, p) = -ge * e.Kx.cast<cd>();
+        direct.block(p, m + p, m, p) = from_velocity;
+        direct.block(0, m + p, p, p) = ge * e.Ki.cast<cd>() * from_velocity;
+        const MatrixXcd actuator = response(d.actuator, s);
+        if (auto problem = compare_response(actuator, direct, {p, m}, d.actuator.inputs, d.actuator.outputs, w, "actuator");
+            !problem.empty())
+            return problem + " (eq 35-37)";
+
+        if (!d.plant) continue;
+        // Rotor: M s² q = F + F_ext, F = F_V V_ref + (F_q + s F_v) q, from the verified actuator response.
+        const auto& el = *model.actuator.electrical;
+        VectorXd inertia(p);
+        for (Index k = 0; k < p; ++k) inertia(k) = to_double(el.plant->inertia[static_cast<std::size_t>(k)]);
+        const MatrixXcd fq = actuator.block(0, m, p, p) + s * actuator.block(0, m + p, p, p);
+        const MatrixXcd iq = actuator.block(p, m, m, p) + s * actuator.block(p, m + p, m, p);
+        const MatrixXcd motion = (s * s * inertia.cast<cd>().asDiagonal().toDenseMatrix() - fq).fullPivLu().solve(
+            [&] {
+                MatrixXcd drive(p, m + p);
+                drive << actuator.block(0, 0, p, m), MatrixXcd::Identity(p, p);
+                return drive;
+            }());
+        MatrixXcd closed(p + m + p, m + p);
+        closed.topRows(p) = motion;
+        closed.middleRows(p, m) = iq * motion;
+        closed.middleRows(p, m).leftCols(m) += actuator.block(p, 0, m, m);
+        closed.bottomRows(p) = fq * motion;
+        closed.bottomRows(p).leftCols(m) += actuator.block(0, 0, p, m);
+        if (auto problem = compare_response(response(*d.plant, s), closed, {p, m, p}, d.plant->inputs, d.plant->outputs, w,
+                                            "plant");
+            !problem.empty())
+            return problem + " (the actuator closed with the rotor, M s^2 q = F + F_ext)";
+    }
+    return "";
+}
+
+// exp([A B; 0 0] T) by a Taylor series on a matrix scaled to norm ≤ 1/4, then squared back.
+MatrixXd taylor_exponential(const MatrixXd& X) {
+    const double norm = X.size() ? X.cwiseAbs().colwise().sum().maxCoeff() : 0.0;
+    int squarings = 0;
+    while (norm / std::ldexp(1.0, squarings) > 0.25) ++squarings;
+    const MatrixXd scaled = X / std::ldexp(1.0, squarings);
+    MatrixXd sum = MatrixXd::Identity(X.rows(), X.cols()), term = sum;
+    for (int k = 1; k <= 30; ++k) {
+        term = (term * scaled / k).eval();
+        sum += term;
+        if (term.cwiseAbs().maxCoeff() <= 1e-18 * sum.cwiseAbs().maxCoeff()) break;
+    }
+    for (int i = 0; i < squarings; ++i) sum = (sum * sum).eval();
+    return sum;
+}
+
+std::string check_discretisation(const StateSpace& c, const DiscreteStateSpace& d, const std::string& name) {
+    const auto n = c.A.rows(), k = c.B.cols();
+    MatrixXd augmented = MatrixXd::Zero(n + k, n + k);
+    augmented.topLeftCorner(n, n) = c.A * d.sample_time;
+    augmented.topRightCorner(n, k) = c.B * d.sample_time;
+    const MatrixXd phi = taylor_exponential(augmented);
+    // Squaring amplifies round-off with the norm of A T: the bound grows with it.
+    const double norm = augmented.size() ? augmented.cwiseAbs().colwise().sum().maxCoeff() : 0.0;
+    const double tolerance = 1e-10 * std::max(1.0, norm);
+    for (const auto& problem : {compare(d.A, phi.topLeftCorner(n, n), tolerance, "the discrete " + name + " A"),
+                                compare(d.B, phi.topRightCorner(n, k), tolerance, "the discrete " + name + " B")})
+        if (!problem.empty()) return problem + " (zero-order hold, against a Taylor series of the matrix exponential)";
+    if (d.C != c.C || d.D != c.D) return "the discrete " + name + " C, D are not the continuous ones";
+    return "";
+}
+
+}  // namespace
+
+std::string dynamics_check_failure(const model::MagneticModel& model, const ElectricalStage& stage) {
+    if (auto problem = check_linearisation(model, stage); !problem.empty()) return problem;
+    if (auto problem = check_frequency_responses(model, stage); !problem.empty()) return problem;
+    const auto& d = stage.dynamics;
+    if (d.actuator_discrete)
+        if (auto problem = check_discretisation(d.actuator, *d.actuator_discrete, "actuator"); !problem.empty()) return problem;
+    if (d.plant && d.plant_discrete)
+        if (auto problem = check_discretisation(*d.plant, *d.plant_discrete, "plant"); !problem.empty()) return problem;
+    return "";
+}
+
+void verify_dynamics(const model::MagneticModel& model, const ElectricalStage& stage) {
+    const std::string problem = dynamics_check_failure(model, stage);
+    if (problem.empty()) return;
+    throw SpecError(model.actuator.electrical->amplifier.where,
+                    "the dynamic model fails its independent check, so nothing is written: " + problem);
+}
+
+}  // namespace ambc::solve
