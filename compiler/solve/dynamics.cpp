@@ -89,10 +89,18 @@ Eigen::MatrixXd block_diagonal(const Eigen::MatrixXd& block, Eigen::Index copies
     return r;
 }
 
+// Zeroes round-off where the exact entry is 0. The scale is the smaller of the
+// entry's row and column maxima, not the whole matrix's: an eddy-lag
+// approximation over several decades has genuine entries 1e-14 of the
+// largest (its slowest poles), and zeroing those changed the model's response
+// by a factor 5 at 1 mHz (found by solve/dynamics_check).
 void clean(Eigen::MatrixXd& m) {
-    const double scale = m.size() ? m.cwiseAbs().maxCoeff() : 0.0;
-    for (Eigen::Index i = 0; i < m.size(); ++i)
-        if (std::abs(m.data()[i]) <= 1e-14 * scale) m.data()[i] = 0.0;
+    if (m.size() == 0) return;
+    const Eigen::VectorXd row_scale = m.cwiseAbs().rowwise().maxCoeff();
+    const Eigen::RowVectorXd column_scale = m.cwiseAbs().colwise().maxCoeff();
+    for (Eigen::Index c = 0; c < m.cols(); ++c)
+        for (Eigen::Index r = 0; r < m.rows(); ++r)
+            if (std::abs(m(r, c)) <= 1e-14 * std::min(row_scale(r), column_scale(c))) m(r, c) = 0.0;
 }
 
 }  // namespace

@@ -79,7 +79,7 @@ public:
                 rhs(t) = turns_(a) * I(a) - turns_(b) * I(b);
             }
             R.row(size - 1).setOnes();
-            const VectorXd local = R.fullPivLu().solve(rhs);
+            const VectorXd local = R.partialPivLu().solve(rhs);
             for (Index t = 0; t < size; ++t) phi(circuit.poles[static_cast<std::size_t>(t)]) = local(t);
         }
         const VectorXd B = phi.cwiseQuotient(area_);
@@ -138,11 +138,14 @@ std::string check_linearisation(const model::MagneticModel& model, const Electri
     return "";
 }
 
+// Partial pivoting: full pivoting's rank threshold would treat the resolvent
+// of a stiff model (eddy-lag poles over many decades) as singular and solve
+// it wrongly.
 MatrixXcd response(const StateSpace& m, cd s) {
     const auto n = m.A.rows();
     if (n == 0) return m.D.cast<cd>();
     const MatrixXcd resolvent = s * MatrixXcd::Identity(n, n) - m.A.cast<cd>();
-    return m.C.cast<cd>() * resolvent.fullPivLu().solve(m.B.cast<cd>()) + m.D.cast<cd>();
+    return m.C.cast<cd>() * resolvent.partialPivLu().solve(m.B.cast<cd>()) + m.D.cast<cd>();
 }
 
 // Frequencies [rad/s] spanning the model's poles, two decades beyond each end.
@@ -204,7 +207,7 @@ std::string check_frequency_responses(const model::MagneticModel& model, const E
         const cd ge = d.eddy ? d.eddy->lag(s) : cd(1.0);
         const cd gv = d.voltage_gain(s), gi = d.current_gain(s);
         const MatrixXcd M = s * ge * e.L.cast<cd>() + e.R.cast<cd>() + d.sense_resistance * gi * I_m;
-        const auto lu = M.fullPivLu();
+        const auto lu = M.partialPivLu();
         MatrixXcd direct = MatrixXcd::Zero(p + m, m + 2 * p);
         const MatrixXcd from_vref = lu.solve(gv * I_m);
         const MatrixXcd from_velocity = lu.solve(-ge * e.E.cast<cd>());
@@ -225,7 +228,7 @@ std::string check_frequency_responses(const model::MagneticModel& model, const E
         for (Index k = 0; k < p; ++k) inertia(k) = to_double(el.plant->inertia[static_cast<std::size_t>(k)]);
         const MatrixXcd fq = actuator.block(0, m, p, p) + s * actuator.block(0, m + p, p, p);
         const MatrixXcd iq = actuator.block(p, m, m, p) + s * actuator.block(p, m + p, m, p);
-        const MatrixXcd motion = (s * s * inertia.cast<cd>().asDiagonal().toDenseMatrix() - fq).fullPivLu().solve(
+        const MatrixXcd motion = (s * s * inertia.cast<cd>().asDiagonal().toDenseMatrix() - fq).partialPivLu().solve(
             [&] {
                 MatrixXcd drive(p, m + p);
                 drive << actuator.block(0, 0, p, m), MatrixXcd::Identity(p, p);

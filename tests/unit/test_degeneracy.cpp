@@ -5,7 +5,9 @@
 // rejections themselves, message and position, are tests/bad/*.yaml.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <functional>
+#include <sstream>
 #include <string>
 
 #include "pipeline.hpp"
@@ -44,6 +46,31 @@ TEST(DynamicsCheck, PassesOnTheThrustBearingWithEddyLagAndPlant) {
 TEST(DynamicsCheck, PassesOnTheSingularInductanceModel) {
     const auto c = compile_path(quad4);
     ASSERT_GT(c.stage.dynamics.algebraic_modes, 0);
+    EXPECT_EQ(ambc::solve::dynamics_check_failure(c.model, c.stage), "");
+}
+
+std::string replace_all(std::string text, const std::string& from, const std::string& to) {
+    for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+        text.replace(at, from.size(), to);
+    return text;
+}
+
+TEST(DynamicsCheck, PassesOnAnEddyLagApproximatedOverSixDecades) {
+    // An eddy lag that matters (c' = 0.003 s^1/2, 20 times the paper's) fitted
+    // over 0.1 Hz-100 kHz: 21 pole/zero pairs from 1e-4 to 1e9 rad/s. Cleaning
+    // round-off against the whole matrix's largest entry used to zero the slow
+    // pairs' entries and put the force response off by a factor 5 at 1 mHz.
+    std::ifstream in(thrust);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string spec = replace_all(text.str(), "coefficient: mu0*A_outer*0.015/(2*g0)", "coefficient: 0.003");
+    spec = replace_all(spec, "band: [1, 10000]", "band: [0.1, 100000]");
+    spec = replace_all(spec, "tolerance: 0.01", "tolerance: 0.001");
+    ASSERT_NE(spec, text.str());
+    Compiled c;
+    c.model = ambc::model::derive(ambc::spec::read_spec_text(spec, "thrust_eddy.yaml"));
+    c.stage = *ambc::derive_electrical_stage(c.model);  // throws if the check fails
+    EXPECT_GT(c.stage.dynamics.eddy->order, 15);
     EXPECT_EQ(ambc::solve::dynamics_check_failure(c.model, c.stage), "");
 }
 
