@@ -11,13 +11,13 @@ endif()
 option(AMBC_BUILD_TESTS "Build the test suite" ON)
 option(AMBC_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(AMBC_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The golden files are checked byte for byte against a fresh compile by the
+# golden_files test, so a build that runs that test elsewhere (the sanitizer
+# pass of scripts/test.sh) may build the round-trip tests from them directly.
+option(AMBC_ROUNDTRIP_FROM_GOLDEN "Build the round-trip tests from generated/ instead of running ambc" OFF)
 
 if(AMBC_SANITIZE)
   set(AMBC_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-  # With clang the same build also instruments for libFuzzer (fuzz/).
-  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    list(APPEND AMBC_SANITIZER_FLAGS -fsanitize=fuzzer-no-link)
-  endif()
   add_compile_options(${AMBC_SANITIZER_FLAGS})
   add_link_options(-fsanitize=address,undefined)
   add_library(ambc_sanitizer_defaults OBJECT cmake/sanitizer_defaults.cpp)
@@ -68,11 +68,25 @@ target_include_directories(ambc_compiler PUBLIC
   ${CMAKE_CURRENT_BINARY_DIR}/generated_include)
 target_link_libraries(ambc_compiler PUBLIC PkgConfig::GINAC Eigen3::Eigen fmt::fmt yaml-cpp nlohmann_json::nlohmann_json
   SUNDIALS::cvode SUNDIALS::nvecserial)
+# Eigen, GiNaC and the other headers cost about 4 s of parsing per source file
+# at -O3, most of a clean build: parse them once per target instead.
+set(AMBC_PRECOMPILED_HEADERS <Eigen/Dense> <ginac/ginac.h> <fmt/format.h> <yaml-cpp/yaml.h> <nlohmann/json.hpp>)
+target_precompile_headers(ambc_compiler PRIVATE ${AMBC_PRECOMPILED_HEADERS})
 # Identical output on every machine: no fused multiply-add contraction.
 target_compile_options(ambc_compiler PUBLIC -Wall -Wextra -ffp-contract=off)
 # GCC 12 reports -Wrestrict on ordinary `"literal" + std::string` (GCC bug 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(ambc_compiler PUBLIC -Wno-restrict)
+endif()
+
+# libFuzzer's coverage feedback (fuzz/) needs only the code it fuzzes, the spec
+# front end; instrumenting the solvers too would slow the sanitizer pass for nothing.
+if(AMBC_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  set(AMBC_SPEC_SOURCES ${AMBC_COMPILER_SOURCES})
+  list(FILTER AMBC_SPEC_SOURCES INCLUDE REGEX "/compiler/spec/")
+  # (and a precompiled header built without that instrumentation would not match them)
+  set_source_files_properties(${AMBC_SPEC_SOURCES} PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link
+    SKIP_PRECOMPILE_HEADERS ON)
 endif()
 
 add_executable(ambc compiler/driver/main.cpp)

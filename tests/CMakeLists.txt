@@ -5,6 +5,7 @@ include(GoogleTest)
 file(GLOB AMBC_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(ambc_unit_tests ${AMBC_UNIT_TEST_SOURCES})
 target_link_libraries(ambc_unit_tests PRIVATE ambc_compiler GTest::gtest_main)
+target_precompile_headers(ambc_unit_tests PRIVATE ${AMBC_PRECOMPILED_HEADERS} <gtest/gtest.h>)
 target_compile_definitions(ambc_unit_tests PRIVATE
   AMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   AMBC_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -52,10 +53,19 @@ foreach(spec ${AMBC_SPECS})
   if(spec MATCHES "_power$")
     list(APPEND extra_outputs ${AMBC_ROUNDTRIP_DIR}/${spec}/${spec}_power_optimal.hpp)
   endif()
-  add_custom_command(OUTPUT ${header} ${extra_outputs}
-    COMMAND $<TARGET_FILE:ambc> compile ${PROJECT_SOURCE_DIR}/specs/${spec}.yaml -o ${AMBC_ROUNDTRIP_DIR} > /dev/null
-    DEPENDS ambc ${PROJECT_SOURCE_DIR}/specs/${spec}.yaml
-    COMMENT "ambc compile specs/${spec}.yaml (round trip)")
+  if(AMBC_ROUNDTRIP_FROM_GOLDEN)
+    # Every file ambc writes for the spec (the dynamics header too), not only the listed outputs.
+    file(GLOB golden CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/${spec}/*)
+    add_custom_command(OUTPUT ${header} ${extra_outputs}
+      COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/generated/${spec} ${AMBC_ROUNDTRIP_DIR}/${spec}
+      DEPENDS ${golden}
+      COMMENT "generated/${spec} (golden files, round trip)")
+  else()
+    add_custom_command(OUTPUT ${header} ${extra_outputs}
+      COMMAND $<TARGET_FILE:ambc> compile ${PROJECT_SOURCE_DIR}/specs/${spec}.yaml -o ${AMBC_ROUNDTRIP_DIR} > /dev/null
+      DEPENDS ambc ${PROJECT_SOURCE_DIR}/specs/${spec}.yaml
+      COMMENT "ambc compile specs/${spec}.yaml (round trip)")
+  endif()
   list(APPEND AMBC_ROUNDTRIP_HEADERS ${header} ${extra_outputs})
 endforeach()
 # A test spec with a singular inductance matrix and an amplifier (not from a paper).
