@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "pipeline.hpp"
+#include "power_optimal_grid.hpp"
 #include "solve/direct_minimisation.hpp"
 #include "solve/power_optimal.hpp"
 #include "solve/power_optimal_inverse.hpp"
@@ -261,17 +262,7 @@ TEST(PowerOptimalEightPole, TableMeetsTheForceAccuracyEverywhere) {
     // far finer than the table's, through the model's force (F_j = i'Y_j i).
     const auto& solution = *radial8_power().power_optimal;
     const auto& t = solution.table;
-    double worst = 0;
-    for (int a = 0; a < 360; ++a)
-        for (int m = 0; m <= 60; ++m) {
-            const double theta = (a + 0.37) * std::numbers::pi / 180, s = t.force_max * m / 60.0;
-            VectorXd f(2);
-            f << s * std::cos(theta), s * std::sin(theta);
-            const VectorXd i = interpolate_table(t, f);
-            VectorXd made(2);
-            for (int j = 0; j < 2; ++j) made(j) = i.dot(solution.problem.Y[static_cast<std::size_t>(j)] * i);
-            worst = std::max(worst, (made - f).norm() / t.force_max);
-        }
+    const double worst = ambc::test::worst_table_force_error(solution, 360, 60, 0.37);
     EXPECT_LT(worst, 1e-3);
     EXPECT_LE(t.values.size() * sizeof(double), 64U * 1024U);
 }

@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "pipeline.hpp"
+#include "power_optimal_grid.hpp"
 #include "solve/direct_minimisation.hpp"
 #include "solve/power_optimal_inverse.hpp"
 
@@ -74,17 +75,7 @@ TEST(PowerOptimalLinearizationBias, TableIsVerifiedLikeTheOthers) {
     const auto& solution = *linbias().power_optimal;
     const auto& t = solution.table;
     EXPECT_LE(t.max_residual, 1e-10);
-    double worst = 0;
-    for (int a = 0; a < 360; ++a)
-        for (int m = 0; m <= 40; ++m) {
-            const double theta = (a + 0.29) * std::numbers::pi / 180, s = t.force_max * m / 40.0;
-            VectorXd f(2);
-            f << s * std::cos(theta), s * std::sin(theta);
-            const VectorXd i = interpolate_table(t, f);
-            VectorXd made(2);
-            for (int j = 0; j < 2; ++j) made(j) = i.dot(solution.problem.Y[static_cast<std::size_t>(j)] * i);
-            worst = std::max(worst, (made - f).norm() / t.force_max);
-        }
+    const double worst = ambc::test::worst_table_force_error(solution, 360, 40, 0.29);
     EXPECT_LT(worst, 1e-3);
     // Table nodes against the direct minimisation (no continuation in it).
     for (int a : {0, 7, 13, 22})
