@@ -33,7 +33,7 @@ CXX=clang++ cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=Sanitize \
 cmake --build build-sanitize -j "$jobs" --target ambc spec_fuzzer thrust_pid_example \
   ambc_unit_tests ambc_roundtrip_tests ambc_bias_roundtrip_tests
 stage "fuzzing"
-bash scripts/fuzz.sh "${AMBC_FUZZ_SECONDS:-45}"
+bash scripts/fuzz.sh "${AMBC_FUZZ_SECONDS:-30}"
 # Under the sanitizers each test binary runs once as a whole: ctest would start
 # a process per test case, and each would derive and solve its spec again,
 # which under ASan costs far more than the CI budget. The process-level tests

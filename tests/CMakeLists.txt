@@ -31,9 +31,15 @@ add_custom_target(update-golden
   COMMENT "Rewriting the golden files in generated/")
 
 # The command line as a user meets it: exit codes, messages, no partial output.
+# Under the sanitizers the command line is exercised on the 6-pole, whose
+# solve takes a quarter of the 8-pole's there (2.5 s against 10 s per compile).
+set(AMBC_CLI_SPEC "")
+if(AMBC_SANITIZE)
+  set(AMBC_CLI_SPEC -DSPEC=asymmetric6 -DPOLES=6 -DCOILS=5)
+endif()
 add_test(NAME cli_behaviour
   COMMAND ${CMAKE_COMMAND} -DAMBC=$<TARGET_FILE:ambc> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_check
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_check ${AMBC_CLI_SPEC}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_check.cmake)
 
 # Round trip: compile every spec at build time, build the headers into a test,
