@@ -126,12 +126,10 @@ GeneratedFile emit_bias_header(const model::MagneticModel& model, const solve::N
     Eigen::MatrixXd sign_pattern = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(a.poles.size()), static_cast<Eigen::Index>(sets));
     for (std::size_t s = 0; s < sets; ++s)
         for (const auto& m : a.coils.sets[s].members) sign_pattern(m.pole, static_cast<Eigen::Index>(s)) = m.sign;
-    std::vector<Eigen::MatrixXd> X_coil;
+    const std::vector<Eigen::MatrixXd> X_coil = nominal.force_matrices(sign_pattern);
     std::string xs = "{{\n";
     for (std::size_t j = 0; j < p; ++j) {
-        const Eigen::MatrixXd VT = nominal.V * sign_pattern;
-        X_coil.push_back(-(VT.transpose() * nominal.energy_gradient[j].asDiagonal() * VT));
-        const Eigen::MatrixXd& X = X_coil.back();
+        const Eigen::MatrixXd& X = X_coil[j];
         xs += "    {{\n";
         for (Eigen::Index r = 0; r < X.rows(); ++r) {
             std::vector<double> row(static_cast<std::size_t>(X.cols()));

@@ -42,13 +42,6 @@ MatrixXd case_K(const ir::Actuator& a, const std::vector<int>& failed_sets) {
     return to_double(model::coil_basis(copy).K, {});
 }
 
-std::vector<MatrixXd> force_matrices(const NominalModel& nominal, const MatrixXd& K) {
-    std::vector<MatrixXd> X;
-    const MatrixXd VK = nominal.V * K;
-    for (const auto& d : nominal.energy_gradient) X.push_back(-(VK.transpose() * d.asDiagonal() * VK));  // eq 16
-    return X;
-}
-
 std::uint64_t case_seed(std::uint64_t seed, const std::vector<int>& failed_sets) {
     std::uint64_t h = seed;
     for (int s : failed_sets) h = (h ^ static_cast<std::uint64_t>(s + 1)) * 0x9E3779B97F4A7C15ull;
@@ -63,7 +56,7 @@ struct Solver {
     const std::map<Index, LinearizationProgram>& programs;  // by coil count, built on GiNaC's thread
 
     [[nodiscard]] LinearizationSystem system_for(const MatrixXd& K) const {
-        return {programs.at(K.cols()), force_matrices(nominal, K)};
+        return {programs.at(K.cols()), nominal.force_matrices(K)};
     }
 
     [[nodiscard]] std::string dof_name(std::size_t j) const { return model.actuator.dofs[j].name; }
@@ -129,7 +122,7 @@ struct Solver {
                 c.polar.push_back({angle, capacity_along(Vs, c.W, c.bias, u, bsat)});
             }
         }
-        c.residual = eq27_residual(force_matrices(nominal, c.K), c.W);
+        c.residual = eq27_residual(nominal.force_matrices(c.K), c.W);
         c.capacity_back_iron_unlimited =
             worst_direction_capacity(result.flux_map_without_back_iron.S * nominal.V * c.K, c.W, result.capacity_dofs,
                                      result.saturation)

@@ -109,12 +109,12 @@ NominalModel evaluate_nominal(const model::MagneticModel& model) {
     }
 
     const Eigen::MatrixXd vk = nominal.V * nominal.K;
+    for (std::size_t j = 0; j < p; ++j)
+        nominal.energy_gradient.push_back((dg[j].array() * area.array() / (2 * mu0)).matrix());  // D_j (eq 13)
+    nominal.X = nominal.force_matrices(nominal.K);
+    for (auto& x : nominal.X) clear_roundoff(x);
     for (std::size_t j = 0; j < p; ++j) {
-        const Eigen::VectorXd d = (dg[j].array() * area.array() / (2 * mu0)).matrix();  // D_j (eq 13)
-        nominal.energy_gradient.push_back(d);
-        Eigen::MatrixXd x = -(vk.transpose() * d.asDiagonal() * vk);
-        clear_roundoff(x);
-        nominal.X.push_back(x);
+        const Eigen::VectorXd& d = nominal.energy_gradient[j];
         std::vector<Eigen::MatrixXd> derivatives;
         for (std::size_t k = 0; k < p; ++k) {
             const Eigen::VectorXd dd = (ddg[j][k].array() * area.array() / (2 * mu0)).matrix();
@@ -127,6 +127,13 @@ NominalModel evaluate_nominal(const model::MagneticModel& model) {
         nominal.dX.push_back(std::move(derivatives));
     }
     return nominal;
+}
+
+std::vector<Eigen::MatrixXd> NominalModel::force_matrices(const Eigen::MatrixXd& M) const {
+    const Eigen::MatrixXd vm = V * M;
+    std::vector<Eigen::MatrixXd> X;
+    for (const auto& d : energy_gradient) X.push_back(-(vm.transpose() * d.asDiagonal() * vm));
+    return X;
 }
 
 }  // namespace ambc::solve

@@ -18,6 +18,11 @@ struct NominalModel {
     std::vector<Eigen::VectorXd> energy_gradient;  // [dof] diagonal of D_j (eq 13)
     std::vector<Eigen::MatrixXd> X;                // [dof] m x m (eq 16)
     std::vector<std::vector<Eigen::MatrixXd>> dX;  // [j][k] ∂X_j/∂q_k: what stiffness needs
+
+    // X_j = −(VM)'D_j(VM) (eq 16) in whatever currents M (n × c) maps to pole
+    // currents: a failure case's K, the coil sets' signs. X above is this for K,
+    // with round-off cleared.
+    [[nodiscard]] std::vector<Eigen::MatrixXd> force_matrices(const Eigen::MatrixXd& M) const;
 };
 
 // Exact expression -> nearest double, through 30-digit arithmetic so that the

@@ -109,10 +109,8 @@ MatrixXd set_to_pole_matrix(const model::MagneticModel& model) {
 }
 
 std::vector<MatrixXd> set_force_matrices(const model::MagneticModel& model, const NominalModel& nominal) {
-    const MatrixXd vs = nominal.V * set_to_pole_matrix(model);
     std::vector<MatrixXd> y;
-    for (const auto& d : nominal.energy_gradient) {
-        MatrixXd m = -(vs.transpose() * d.asDiagonal() * vs);
+    for (MatrixXd m : nominal.force_matrices(set_to_pole_matrix(model))) {
         m = 0.5 * (m + m.transpose());
         const double scale = m.cwiseAbs().maxCoeff();
         for (Eigen::Index i = 0; i < m.size(); ++i)
