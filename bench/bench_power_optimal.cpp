@@ -3,7 +3,7 @@
 // the previous version of the look-up (a copy below, same table, same
 // forces) and beside solving eq 14 online by Newton; and building the
 // table at 360 angles × 100 magnitudes (CVODE continuation + Newton + KKT
-// derivatives).
+// derivatives); and the flux-limited table's look-up and build.
 //
 //   ./build/bench/bench_power_optimal --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -54,6 +54,33 @@ void BM_CurrentsOptimal(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_CurrentsOptimal);
+
+// The flux-limited table (4 × 4 Lagrange nodes in one of 40 angle segments),
+// at forces out to 1.7 × force_max = 680 N, within every direction's capacity.
+void BM_CurrentsFluxLimited(benchmark::State& state) {
+    auto forces = sample_forces();
+    for (auto& f : forces) {
+        f[0] *= 1.7;
+        f[1] *= 1.7;
+    }
+    std::size_t k = 0;
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(po::flux_limited::currents(forces[k++ & (sample_count - 1)]));
+    }
+}
+BENCHMARK(BM_CurrentsFluxLimited);
+
+const ambc::Compilation& compilation();
+
+// Building the flux-limited table: corners, nodes, refinement, dense check.
+void BM_BuildFluxLimitedTable(benchmark::State& state) {
+    const auto& c = compilation();
+    const auto flux = ambc::solve::flux_map(c.model, c.nominal);
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(ambc::solve::build_flux_limited_table(c.power_optimal->problem, flux, 48, 24, 2250.0));
+    }
+}
+BENCHMARK(BM_BuildFluxLimitedTable)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 // The previous emitted look-up, verbatim: diamond angle by nested branches
 // (time depending on the force's quadrant), the magnitude divided by the
@@ -183,4 +210,13 @@ void BM_SetCurrentsOptimalHot(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_SetCurrentsOptimalHot);
+
+void BM_CurrentsFluxLimitedHot(benchmark::State& state) {
+    r8::Position<double> f{{223.0, -411.0}};
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(f);
+        benchmark::DoNotOptimize(po::flux_limited::currents(f));
+    }
+}
+BENCHMARK(BM_CurrentsFluxLimitedHot);
 }  // namespace

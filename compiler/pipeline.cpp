@@ -18,9 +18,11 @@ solve::NominalModel derive_checked_nominal(const model::MagneticModel& model) {
     return nominal;
 }
 
-Compilation compile_spec_file(const std::string& path) {
+Compilation compile_spec_file(const std::string& path) { return compile_actuator(spec::read_spec_file(path)); }
+
+Compilation compile_actuator(const ir::Actuator& actuator) {
     Compilation c;
-    c.model = model::derive(spec::read_spec_file(path));
+    c.model = model::derive(actuator);
     c.nominal = derive_checked_nominal(c.model);
     if (const auto& lin = c.model.actuator.linearization) {
         c.linearization = solve::solve_linearization(c.model, c.nominal);

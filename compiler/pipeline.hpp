@@ -41,6 +41,8 @@ solve::NominalModel derive_checked_nominal(const model::MagneticModel& model);
 
 // Throws SpecError for anything wrong with the spec.
 Compilation compile_spec_file(const std::string& path);
+// The same for a spec already read (spec::read_spec_text).
+Compilation compile_actuator(const ir::Actuator& actuator);
 
 // The JSON report: the base model's keys, then each later stage's (docs/report.md).
 nlohmann::ordered_json report_json(const Compilation& compilation);

@@ -31,4 +31,4 @@ inverse:
   force_max: 400       # N: below the power-optimal map's saturation (412 N towards a pole)
   angles: 24
   magnitudes: 10
-  flux_limited: true   # also trace |B| <= B_sat past saturation to the capacity (report)
+  flux_limited: true   # also |B| <= B_sat held past saturation, out to the capacity: a second table

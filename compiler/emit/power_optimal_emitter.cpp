@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <numbers>
 #include <optional>
 #include <vector>
 
@@ -41,29 +42,93 @@ std::string braced_table(const std::vector<double>& values, std::size_t width) {
     return s + "}}";
 }
 
-// The table in the base header's currents î = P i, when i = R î recovers
+std::string number(double v) { return fmt::format("{:.6g}", v); }
+
+// A table in the base header's currents î = P i, when i = R î recovers
 // every node exactly (R = S⁺K: no flux-free component in the optimal
 // currents). Then currents_optimal() is interpolation alone and the
 // set currents cost the product; otherwise the other way round.
-std::optional<std::vector<double>> independent_table(const model::MagneticModel& model,
-                                                     const solve::PowerOptimalSolution& solution,
-                                                     Eigen::MatrixXd& set_from_independent) {
-    const auto& t = solution.table;
-    const Eigen::MatrixXd s = solve::set_to_pole_matrix(model);
-    set_from_independent = s.completeOrthogonalDecomposition().solve(solve::to_double(model.coils.K, {}));
-    const Eigen::MatrixXd& p = solution.independent_from_set;
+std::optional<std::vector<double>> independent_values(const std::vector<double>& values, Eigen::Index sets,
+                                                      const Eigen::MatrixXd& independent_from_set,
+                                                      const Eigen::MatrixXd& set_from_independent) {
     std::vector<double> out;
-    const auto sets = static_cast<std::size_t>(t.set_count);
-    for (std::size_t i = 0; i < t.values.size(); i += sets) {
-        const Eigen::Map<const Eigen::VectorXd> v(t.values.data() + i, t.set_count);
-        const Eigen::VectorXd hat = p * v;
+    for (std::size_t i = 0; i < values.size(); i += static_cast<std::size_t>(sets)) {
+        const Eigen::Map<const Eigen::VectorXd> v(values.data() + i, sets);
+        const Eigen::VectorXd hat = independent_from_set * v;
         if ((set_from_independent * hat - v).norm() > 1e-12 * std::max(1.0, v.norm())) return std::nullopt;
         for (Eigen::Index c = 0; c < hat.size(); ++c) out.push_back(hat(c));
     }
     return out;
 }
 
-std::string number(double v) { return fmt::format("{:.6g}", v); }
+std::string braced_list(const std::vector<double>& v) {
+    std::string s = "{{";
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + literal(v[i]);
+    return s + "}}";
+}
+
+std::string braced_indices(const std::vector<int>& v) {
+    std::string s = "{{";
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
+    return s + "}}";
+}
+
+// The flux-limited table's part of the template context.
+void flux_limited_context(data& context, const model::MagneticModel& model, const solve::PowerOptimalSolution& solution,
+                          const Eigen::MatrixXd& set_from_independent, const std::string& unit) {
+    context.set("flux_limited", data(solution.flux_limited.has_value()));
+    if (!solution.flux_limited) return;
+    const auto& t = *solution.flux_limited;
+    const bool polar = t.dof_count == 2;
+    context.set("fl_polar", data(polar));
+    context.set("fl_line", data(!polar));
+    context.set("fl_nodes", std::to_string(t.capacity.size()));
+    context.set("fl_magnitudes", std::to_string(t.magnitudes));
+    context.set("fl_segments", std::to_string(t.segments.size()));
+    context.set("fl_capacity", braced_list(t.capacity));
+    std::vector<double> starts, per_unit;
+    std::vector<int> first, cells;
+    for (const auto& seg : t.segments) {
+        starts.push_back(seg.start);
+        per_unit.push_back(seg.cells / (seg.end - seg.start));
+        first.push_back(seg.first_node);
+        cells.push_back(seg.cells);
+    }
+    context.set("fl_segment_start", braced_list(starts));
+    context.set("fl_segment_cells_per_unit", braced_list(per_unit));
+    context.set("fl_segment_first_node", braced_indices(first));
+    context.set("fl_segment_cells", braced_indices(cells));
+    // The runtime's bucket index (ambc::CapacitySegments): the segment
+    // holding each bucket's first diamond angle, in the runtime's arithmetic.
+    std::vector<int> bucket;
+    for (int b = 0; b < 256; ++b) {
+        const double d = starts.front() + b * (4.0 / 256);
+        int g = 0;
+        while (g + 1 < static_cast<int>(starts.size()) && d >= starts[static_cast<std::size_t>(g) + 1]) ++g;
+        bucket.push_back(g);
+    }
+    context.set("fl_segment_bucket", braced_indices(bucket));
+    std::string corners;
+    for (std::size_t c = 0; c < t.corner_angles.size(); ++c)
+        corners += (c ? ", " : "") + fmt::format("{:.4g}", t.corner_angles[c] * 180 / std::numbers::pi);
+    context.set("fl_corners_text", corners.empty() ? std::string("none") : corners + " deg");
+    context.set("fl_capacity_text", fmt::format("{} to {} {}", number(t.min_capacity), number(t.max_capacity), unit));
+    context.set("fl_max_residual", fmt::format("{:.2g}", t.max_residual));
+    context.set("fl_max_force_error", fmt::format("{:.2g}", 100 * t.max_force_error));
+    context.set("fl_samples", std::to_string(t.interpolation_samples));
+    context.set("fl_flux_ratio", fmt::format("{:.6f}", std::max(t.node_flux_ratio, t.sample_flux_ratio)));
+    context.set("fl_layout_text",
+                polar ? fmt::format("{} directions in {} segments x {} magnitudes, cubic Lagrange in (t, diamond angle)",
+                                    t.capacity.size(), t.segments.size(), t.magnitudes)
+                      : fmt::format("{} magnitudes towards +{} and -{} each, cubic Lagrange in t", t.magnitudes,
+                                    model.actuator.dofs[0].name, model.actuator.dofs[0].name));
+    const auto hat = independent_values(t.values, t.set_count, solution.independent_from_set, set_from_independent);
+    context.set("fl_stores_independent", data(hat.has_value()));
+    context.set("fl_stores_sets", data(!hat.has_value()));
+    const std::vector<double>& values = hat ? *hat : t.values;
+    context.set("fl_value_count", std::to_string(values.size()));
+    context.set("fl_table", braced_table(values, hat ? model.coil_count : static_cast<std::size_t>(t.set_count)));
+}
 
 }  // namespace
 
@@ -127,8 +192,9 @@ GeneratedFile emit_power_optimal_header(const model::MagneticModel& model, const
     context.set("force_max", literal(t.force_max));
     context.set("step", literal(h));
     context.set("bias", braced(p.bias));
-    Eigen::MatrixXd set_from_independent;
-    const auto hat = independent_table(model, solution, set_from_independent);
+    const Eigen::MatrixXd set_from_independent =
+        solve::set_to_pole_matrix(model).completeOrthogonalDecomposition().solve(solve::to_double(model.coils.K, {}));
+    const auto hat = independent_values(t.values, t.set_count, solution.independent_from_set, set_from_independent);
     context.set("stores_independent", data(hat.has_value()));
     context.set("stores_sets", data(!hat.has_value()));
     context.set("independent_from_set", braced_matrix(solution.independent_from_set.transpose()));
@@ -137,6 +203,7 @@ GeneratedFile emit_power_optimal_header(const model::MagneticModel& model, const
     const std::vector<double>& values = hat ? *hat : t.values;
     context.set("value_count", std::to_string(values.size()));
     context.set("table", braced_table(values, width));
+    flux_limited_context(context, model, solution, set_from_independent, unit);
     return {a.name + "/" + a.name + "_power_optimal.hpp", render_template("power_optimal.hpp.mustache", context)};
 }
 

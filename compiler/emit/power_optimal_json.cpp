@@ -128,6 +128,25 @@ json power_optimal_json(const model::MagneticModel& model, const solve::PowerOpt
     } else {
         out["saturation"] = nullptr;
     }
+    if (solution.flux_limited) {
+        const auto& t = *solution.flux_limited;
+        json corners = json::array();
+        for (std::size_t c = 0; c < t.corner_angles.size(); ++c)
+            corners.push_back({{"angle_deg", t.corner_angles[c] * 180.0 / 3.14159265358979323846}, {"active", t.corner_active[c]}});
+        out["flux_limited_table"] = {
+            {"note", "the emitted flux-limited inverse: the power-optimal map with every flux held within B_sat, "
+                     "out to the capacity of each direction"},
+            {"directions", t.capacity.size()},
+            {"segments", t.segments.size()},
+            {"magnitudes", t.magnitudes},
+            {"capacity_min", t.min_capacity},
+            {"capacity_max", t.max_capacity},
+            {"capacity_corners", corners},
+            {"max_residual", t.max_residual},
+            {"max_force_error_fraction_of_capacity_max", t.max_force_error},
+            {"max_flux_ratio_between_nodes", t.sample_flux_ratio},
+            {"interpolation_samples", t.interpolation_samples}};
+    }
     return out;
 }
 

@@ -40,9 +40,12 @@ struct PowerOptimalInverse {
     GiNaC::ex force_max;      // [N] (N·m for a rotation dof): table radius
     int angles = 24;          // table directions (two-dof actuators)
     int magnitudes = 10;      // table nodes from 0 to force_max along each direction
-    // Beyond the paper: also trace the map with |B| ≤ B_sat held as active
-    // constraints past saturation, to the bearing's capacity (report only).
+    // Beyond the paper: also the map with |B| ≤ B_sat held as active
+    // constraints past saturation, out to the bearing's capacity in every
+    // direction: reported, and emitted as a second table.
     bool flux_limited = false;
+    int flux_limited_angles = 48;      // cells around the circle before refinement (two dofs)
+    std::optional<int> flux_limited_magnitudes;  // nodes from f = 0 to the capacity: default 24 (two dofs), 64 (one)
     SourceLocation where;
     SourceLocation bias_where;
 };

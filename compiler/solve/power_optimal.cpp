@@ -7,6 +7,7 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <memory>
 
@@ -399,6 +400,7 @@ bool constrained_newton(const PowerOptimalProblem& p, const FluxMap& flux, const
                         const VectorXd& force, VectorXd& z) {
     const Eigen::Index s = p.set_count();
     const double scale = std::max(force.norm(), y_norm(p) * std::max(z.head(s).squaredNorm(), p.bias.squaredNorm()));
+    double previous = std::numeric_limits<double>::infinity();
     for (int it = 0; it < 40; ++it) {
         VectorXd r;
         MatrixXd j;
@@ -406,7 +408,14 @@ bool constrained_newton(const PowerOptimalProblem& p, const FluxMap& flux, const
         if (equilibrated_rcond(j) < fold_rcond) return false;
         z -= j.partialPivLu().solve(r);
         constrained_system(p, flux, active, force, z, &r, nullptr);
-        if (r.lpNorm<Eigen::Infinity>() < 1e-12 * scale) return true;
+        const double norm = r.lpNorm<Eigen::Infinity>();
+        if (norm < 1e-12 * scale) return true;
+        // Past a fold there is no solution and Newton stalls; next to one it
+        // still converges, at half the residual per step. Stalling is the
+        // common case when a step is shortened towards the capacity, and 40
+        // iterations of it were most of a ray's cost.
+        if (it >= 2 && norm > 0.9 * previous) return false;
+        previous = norm;
     }
     return false;
 }
@@ -523,6 +532,27 @@ FluxLimitedRay trace_flux_limited(const PowerOptimalProblem& p, const FluxMap& f
             }
         }
         record(at);
+    }
+    // At the fold Newton converges only linearly (the Jacobian is turning
+    // singular), so the last point stopped at the continuation's tolerance;
+    // plain Newton steps, kept while they lower the residual, take it to
+    // round-off for the table.
+    {
+        VectorXd r;
+        MatrixXd j;
+        constrained_system(p, flux, active, at * direction, z, &r, nullptr);
+        double best = r.lpNorm<Eigen::Infinity>();
+        for (int it = 0; it < 30 && best > 0; ++it) {
+            constrained_system(p, flux, active, at * direction, z, nullptr, &j);
+            const VectorXd trial = z - j.completeOrthogonalDecomposition().solve(r);
+            VectorXd r_trial;
+            constrained_system(p, flux, active, at * direction, trial, &r_trial, nullptr);
+            const double norm = r_trial.lpNorm<Eigen::Infinity>();
+            if (!(norm < best)) break;
+            best = norm;
+            z = trial;
+            r = r_trial;
+        }
     }
     out.capacity = at;
     out.end = point_here(at);

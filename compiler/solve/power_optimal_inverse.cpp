@@ -508,6 +508,14 @@ PowerOptimalSolution solve_power_optimal(const model::MagneticModel& model, cons
             if (!std::isfinite(best)) return std::nullopt;
             return best;
         };
+        // No force exceeds every pole at B_sat pulling one way: Σ A B_sat²/(2μ0).
+        double flux_force_bound = 0;
+        for (const auto& pole : model.actuator.poles) flux_force_bound += to_double(pole.area);
+        flux_force_bound *= flux.saturation * flux.saturation / (2 * mu0());
+        if (spec.flux_limited)
+            out.flux_limited = build_flux_limited_table(out.problem, flux, spec.flux_limited_angles,
+                                                        spec.flux_limited_magnitudes.value_or(k == 1 ? 64 : 24),
+                                                        flux_force_bound);
         if (flux.saturation > 0) {
             for (std::size_t d = 0; d < directions.size(); ++d) {
                 DirectionalSaturation sat;
@@ -526,11 +534,7 @@ PowerOptimalSolution solve_power_optimal(const model::MagneticModel& model, cons
                 }
                 if (out.paper) sat.bias_linearization = linearization_reach(directions[d]);
                 if (spec.flux_limited) {
-                    // No force exceeds every pole at B_sat pulling one way: Σ A B_sat²/(2μ0).
-                    double bound = 0;
-                    for (const auto& pole : model.actuator.poles) bound += to_double(pole.area);
-                    bound *= flux.saturation * flux.saturation / (2 * mu0());
-                    const auto ray = trace_flux_limited(out.problem, flux, directions[d], bound, 200);
+                    const auto ray = trace_flux_limited(out.problem, flux, directions[d], flux_force_bound, 200);
                     sat.flux_limited_capacity = ray.capacity;
                     sat.flux_limited_active = ray.active_at_end;
                     if (sat.bias_linearization && ray.capacity >= *sat.bias_linearization) {

@@ -12,6 +12,7 @@
 
 #include "model/magnetic_model.hpp"
 #include "solve/fault_cases.hpp"
+#include "solve/flux_limited_table.hpp"
 #include "solve/nominal.hpp"
 #include "solve/power_optimal.hpp"
 
@@ -140,6 +141,9 @@ struct PowerOptimalSolution {
     // Eq 28's load capacity: the largest |f| every direction reaches within
     // B_sat, over 1440 directions (the table's directions may miss the worst one).
     std::optional<double> linearization_capacity;
+    // Spec `flux_limited: true`: the flux-limited map as a second table, out
+    // to the capacity of every direction.
+    std::optional<FluxLimitedTable> flux_limited;
 };
 
 // Everything above for the spec's `inverse:`; throws SpecError pointing at it

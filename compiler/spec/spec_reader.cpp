@@ -42,8 +42,9 @@ const std::vector<std::string> circuit_keys = {"poles", "back_iron", "journal"};
 const std::vector<std::string> coils_keys = {"sets", "failed", "null_space", "resistance"};
 const std::vector<std::string> iron_keys = {"saturation", "back_iron", "journal"};
 const std::vector<std::string> iron_path_keys = {"area", "length"};
-const std::vector<std::string> inverse_keys = {"kind",   "bias",       "weights",     "force_max",
-                                               "angles", "magnitudes", "flux_limited"};
+const std::vector<std::string> inverse_keys = {"kind",         "bias",         "weights",
+                                               "force_max",    "angles",       "magnitudes",
+                                               "flux_limited", "flux_limited_angles", "flux_limited_magnitudes"};
 const std::vector<std::string> bias_keys = {"scheme", "magnitude"};
 
 bool is_identifier(std::string_view s) {
@@ -1205,6 +1206,21 @@ private:
                     error(location(*f), "expected true or false for 'flux_limited', got '" + *text + "'");
                     ok = false;
                 }
+            }
+        }
+        for (const char* key : {"flux_limited_angles", "flux_limited_magnitudes"}) {
+            const Field* f = fields.find(key);
+            if (!f) continue;
+            const bool angles = std::string_view(key) == "flux_limited_angles";
+            if (const auto n = angles ? read_whole_number(*f, 12, 3600) : read_whole_number(*f, 4, 10000)) {
+                if (angles) inverse.flux_limited_angles = *n;
+                else inverse.flux_limited_magnitudes = *n;
+            } else {
+                ok = false;
+            }
+            if (!inverse.flux_limited) {
+                error(location(*f), fmt::format("'{}' needs 'flux_limited: true'", key));
+                ok = false;
             }
         }
         if (inverse.flux_limited && !actuator_.iron.saturation) {

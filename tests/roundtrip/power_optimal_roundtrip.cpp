@@ -90,4 +90,48 @@ TEST(PowerOptimalRoundTrip, OneDofCoversPlusAndMinusForceMax) {
     EXPECT_NEAR(static_cast<double>(f_float[0]), plus[0], 1e-5);
 }
 
+TEST(PowerOptimalRoundTrip, FluxLimitedEightPoleReachesItsCapacityWithinATenthOfAPercent) {
+    // The emitted flux-limited table, through the base header's force(): out
+    // to the capacity of every direction (not a node direction: offsets),
+    // the force asked for within 0.1% of the largest capacity; beyond it, the
+    // capacity in the same direction.
+    namespace r8 = ambc::radial8_power;
+    namespace fl = r8::power_optimal::flux_limited;
+    double largest = 0, smallest = 1e300;
+    for (double c : fl::capacity_at_node<double>) {
+        largest = std::max(largest, c);
+        smallest = std::min(smallest, c);
+    }
+    double worst = 0, worst_clamped = 0;
+    for (int a = 0; a < 720; ++a) {
+        const double theta = (a + 0.37) * 3.14159265358979323846 / 360;
+        const r8::Position<double> u{{std::cos(theta), std::sin(theta)}};
+        const double capacity = fl::capacity_toward(u);
+        EXPECT_GE(capacity, smallest * (1 - 1e-6));
+        EXPECT_LE(capacity, largest * (1 + 1e-6));
+        for (int m = 0; m <= 60; ++m) {
+            const double s = capacity * m / 60.0;
+            const r8::Position<double> f{{s * u[0], s * u[1]}};
+            const auto made = r8::force(fl::currents(f), r8::nominal_position<double>);
+            worst = std::max(worst, std::hypot(made[0] - f[0], made[1] - f[1]) / largest);
+        }
+        const auto beyond = r8::force(fl::currents<double>({{2 * capacity * u[0], 2 * capacity * u[1]}}),
+                                      r8::nominal_position<double>);
+        worst_clamped = std::max(worst_clamped, std::hypot(beyond[0] - capacity * u[0], beyond[1] - capacity * u[1]) / largest);
+    }
+    EXPECT_LT(worst, 1e-3);
+    EXPECT_LT(worst_clamped, 1e-3);
+    // Towards a pole about 679 N (unit tests: the continuation), far past
+    // the power-optimal table's 400 N and the bias linearization's reach.
+    EXPECT_NEAR(fl::capacity_toward<double>({{1.0, 0.0}}), 679.17, 0.01);
+    // Zero force: the bias; set and independent currents agree with each other.
+    const auto at_zero = fl::set_currents<double>({{0.0, 0.0}});
+    for (std::size_t c = 0; c < r8::power_optimal::set_count; ++c)
+        EXPECT_NEAR(at_zero[c], r8::power_optimal::bias<double>[c], 1e-12);
+    // T = float does no double arithmetic (-Wdouble-promotion) and agrees.
+    const auto i_f = fl::set_currents<float>({{-300.0f, 512.0f}});
+    const auto i_d = fl::set_currents<double>({{-300.0, 512.0}});
+    for (std::size_t c = 0; c < r8::power_optimal::set_count; ++c) EXPECT_NEAR(static_cast<double>(i_f[c]), i_d[c], 1e-4);
+}
+
 }  // namespace

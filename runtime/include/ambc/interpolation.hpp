@@ -5,6 +5,8 @@
 //  line:  node m at x_m = x_min + m·h holds  v, h·dv/dx            (2 vectors)
 //  polar: node (a, m) at diamond angle D_a = 4a/A, s_m = m·h holds
 //         v, h·∂v/∂s, ΔD·∂v/∂D, h·ΔD·∂²v/∂s∂D                      (4 vectors)
+//  flux-limited (capacity_polar, capacity_line): values only, cubic
+//         Lagrange; see solve/flux_limited_table.hpp.
 // Derivatives are stored pre-scaled to one cell, so the interpolant is a
 // sum of table entries times Hermite weights and nothing else.
 #pragma once
@@ -12,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 
 namespace ambc {
 
@@ -116,6 +119,112 @@ inline std::array<T, Sets> hermite_polar(const std::array<T, Angles * Magnitudes
     corner(a, m + 1, wr.value1, wr.slope1, wt.value0, wt.slope0);
     corner(a1, m, wr.value0, wr.slope0, wt.value1, wt.slope1);
     corner(a1, m + 1, wr.value1, wr.slope1, wt.value1, wt.slope1);
+    return out;
+}
+
+namespace detail {
+
+// Cubic Lagrange interpolation over four of a row's cells + 1 nodes, the
+// stencil kept inside the row (one-sided at its ends): the layout of the
+// flux-limited tables, which store values only (their rows end in a fold,
+// where the derivative along the row is singular).
+template <typename T>
+struct LagrangeStencil {
+    std::size_t first;
+    T weight[4];
+};
+
+template <typename T>
+constexpr LagrangeStencil<T> lagrange_stencil(T u, std::size_t cells) noexcept {
+    if (!(u > T(0))) u = T(0);  // also catches NaN
+    if (u > T(cells)) u = T(cells);
+    std::size_t c = cell_index(u);
+    if (c > cells - 1) c = cells - 1;
+    std::size_t first = c > 0 ? c - 1 : 0;
+    if (first > cells - 3) first = cells - 3;
+    const T a = u - static_cast<T>(first), b = a - T(1), d = a - T(2), e = a - T(3);
+    constexpr T sixth = T(1) / T(6), half = T(1) / T(2);
+    return {first, {-b * d * e * sixth, a * d * e * half, -a * b * e * half, a * b * d * sixth}};
+}
+
+// The magnitude stencil of a flux-limited row: t of |f| = C·ρ(t),
+// ρ(t) = 1 − (1 − t)², the magnitude clamped to the capacity.
+template <typename T, std::size_t Magnitudes>
+inline LagrangeStencil<T> capacity_stencil(T magnitude, T capacity) noexcept {
+    T ratio = magnitude / capacity;
+    if (!(ratio < T(1))) ratio = T(1);
+    return lagrange_stencil((T(1) - std::sqrt(T(1) - ratio)) * T(Magnitudes - 1), Magnitudes - 1);
+}
+
+}  // namespace detail
+
+// Segments of a flux-limited polar table in diamond angle: segment g starts
+// at start[g] (a corner of the capacity C(θ) or a quadrant boundary), has
+// cells[g] cells of 1/cells_per_unit[g] each, and its nodes are
+// first_node[g] .. first_node[g] + cells[g] (the last one is the next
+// segment's first; indices wrap around the circle).
+// bucket[b] is the segment holding D = start[0] + b·4/Buckets, so that
+// finding the segment costs a multiply and rarely a step, not a search.
+template <typename T, std::size_t Segments, std::size_t Buckets = 256>
+struct CapacitySegments {
+    std::array<T, Segments> start;
+    std::array<T, Segments> cells_per_unit;
+    std::array<std::size_t, Segments> first_node;
+    std::array<std::size_t, Segments> cells;
+    std::array<std::uint16_t, Buckets> bucket;
+};
+
+// Flux-limited look-up, two dofs: node (a, m) holds the currents at
+// |f| = capacity[a]·ρ(m/(Magnitudes − 1)) towards angle node a (ρ above). The capacity
+// of the force's direction is interpolated with the same angle weights (and
+// written to *capacity_out when asked); a larger magnitude is clamped to it,
+// direction kept.
+template <typename T, std::size_t Sets, std::size_t Nodes, std::size_t Magnitudes, std::size_t Segments, std::size_t Buckets>
+inline std::array<T, Sets> capacity_polar(const std::array<T, Nodes * Magnitudes * Sets>& table,
+                                          const std::array<T, Nodes>& capacity,
+                                          const CapacitySegments<T, Segments, Buckets>& segments, T f1, T f2,
+                                          T* capacity_out = nullptr) noexcept {
+    static_assert(Magnitudes >= 4 && Segments >= 1 && Segments < 65536 && Buckets >= 1,
+                  "a flux-limited table needs 4 magnitudes and a segment");
+    T d = detail::diamond_angle(f2, f1);
+    if (d < segments.start[0]) d += T(4);
+    constexpr T buckets_per_unit = T(Buckets) / T(4);
+    T b = (d - segments.start[0]) * buckets_per_unit;
+    if (!(b > T(0))) b = T(0);
+    std::size_t bucket = detail::cell_index(b);
+    if (bucket > Buckets - 1) bucket = Buckets - 1;
+    std::size_t g = segments.bucket[bucket];
+    while (g + 1 < Segments && d >= segments.start[g + 1]) ++g;
+    const auto a = detail::lagrange_stencil((d - segments.start[g]) * segments.cells_per_unit[g], segments.cells[g]);
+    std::size_t node[4];
+    T c = T(0);
+    for (std::size_t q = 0; q < 4; ++q) {
+        std::size_t n = segments.first_node[g] + a.first + q;
+        node[q] = n >= Nodes ? n - Nodes : n;
+        c += a.weight[q] * capacity[node[q]];
+    }
+    if (capacity_out) *capacity_out = c;
+    const auto m = detail::capacity_stencil<T, Magnitudes>(std::sqrt(f1 * f1 + f2 * f2), c);
+    std::array<T, Sets> out{};
+    for (std::size_t q = 0; q < 4; ++q)
+        for (std::size_t r = 0; r < 4; ++r)
+            detail::accumulate(out, table.data() + (node[q] * Magnitudes + m.first + r) * Sets, a.weight[q] * m.weight[r]);
+    return out;
+}
+
+// Flux-limited look-up, one dof: node 0 is the ray f > 0, node 1 the ray
+// f < 0, each as a row of the polar layout.
+template <typename T, std::size_t Sets, std::size_t Magnitudes>
+inline std::array<T, Sets> capacity_line(const std::array<T, 2 * Magnitudes * Sets>& table,
+                                         const std::array<T, 2>& capacity, T f, T* capacity_out = nullptr) noexcept {
+    static_assert(Magnitudes >= 4, "a flux-limited table needs 4 magnitudes");
+    const std::size_t node = f < T(0) ? 1 : 0;
+    const T c = capacity[node];
+    if (capacity_out) *capacity_out = c;
+    const auto m = detail::capacity_stencil<T, Magnitudes>(f < T(0) ? -f : f, c);
+    std::array<T, Sets> out{};
+    for (std::size_t r = 0; r < 4; ++r)
+        detail::accumulate(out, table.data() + (node * Magnitudes + m.first + r) * Sets, m.weight[r]);
     return out;
 }
 
