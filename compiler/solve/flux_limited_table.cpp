@@ -262,7 +262,7 @@ FluxLimitedTable build_flux_limited_table(const PowerOptimalProblem& p, const Fl
         r.key = key_of(r.ray.end.active);
         return r;
     };
-    const int samples = std::max(48, 2 * cells_hint);
+    const int samples = std::max(48, cells_hint);
     std::vector<Sampled> sampled(static_cast<std::size_t>(samples));
     in_parallel(samples, [&](int i) { sampled[static_cast<std::size_t>(i)] = trace_angle(two_pi * i / samples); });
     const auto slack = [&](const FluxLimitedRay& ray, const ActiveKey& rows) {

@@ -58,6 +58,38 @@ double equilibrated_rcond(const MatrixXd& j) {
     return Eigen::PartialPivLU<MatrixXd>(m).rcond();
 }
 
+// The same judgement, and the solve with the factors it made: one LU of the
+// equilibrated matrix M = R·J·C instead of two (J⁻¹ = C·M⁻¹·R).
+class EquilibratedLu {
+public:
+    explicit EquilibratedLu(const MatrixXd& j) : row_(j.rows()), col_(j.cols()) {
+        MatrixXd m = j;
+        for (Eigen::Index r = 0; r < m.rows(); ++r) {
+            const double scale = m.row(r).lpNorm<Eigen::Infinity>();
+            if (scale == 0) return;
+            row_(r) = 1 / scale;
+            m.row(r) *= row_(r);
+        }
+        for (Eigen::Index c = 0; c < m.cols(); ++c) {
+            const double scale = m.col(c).lpNorm<Eigen::Infinity>();
+            if (scale == 0) return;
+            col_(c) = 1 / scale;
+            m.col(c) *= col_(c);
+        }
+        lu_.compute(m);
+        rcond_ = lu_.rcond();
+    }
+    [[nodiscard]] double rcond() const { return rcond_; }
+    [[nodiscard]] VectorXd solve(const VectorXd& rhs) const {
+        return col_.cwiseProduct(lu_.solve(row_.cwiseProduct(rhs)));
+    }
+
+private:
+    VectorXd row_, col_;
+    Eigen::PartialPivLU<MatrixXd> lu_;
+    double rcond_ = 0;
+};
+
 // Below this the KKT matrix is singular for every practical purpose: the
 // continuation's slope dz/ds would carry no correct digit.
 constexpr double fold_rcond = 1e-11;
@@ -405,8 +437,9 @@ bool constrained_newton(const PowerOptimalProblem& p, const FluxMap& flux, const
         VectorXd r;
         MatrixXd j;
         constrained_system(p, flux, active, force, z, &r, &j);
-        if (equilibrated_rcond(j) < fold_rcond) return false;
-        z -= j.partialPivLu().solve(r);
+        const EquilibratedLu lu(j);
+        if (lu.rcond() < fold_rcond) return false;
+        z -= lu.solve(r);
         constrained_system(p, flux, active, force, z, &r, nullptr);
         const double norm = r.lpNorm<Eigen::Infinity>();
         if (norm < 1e-12 * scale) return true;
@@ -463,20 +496,28 @@ FluxLimitedRay trace_flux_limited(const PowerOptimalProblem& p, const FluxMap& f
         }
     };
     record(0);
-    // Attempts one step of length ds from the current point with the current active set.
-    const auto advance = [&](double ds, VectorXd& next) {
+    // dz/ds at the current point (false: the KKT matrix is singular there),
+    // then a step of length ds along it, corrected on the current active set.
+    VectorXd slope;
+    const auto tangent = [&] {
         MatrixXd j;
         constrained_system(p, flux, active, at * direction, z, nullptr, &j);
-        if (equilibrated_rcond(j) < fold_rcond) return false;
+        const EquilibratedLu lu(j);
+        if (lu.rcond() < fold_rcond) return false;
         VectorXd rhs = VectorXd::Zero(z.size());
         rhs.segment(s, k) = direction;
-        next = z + ds * j.partialPivLu().solve(rhs);
+        slope = lu.solve(rhs);
+        return true;
+    };
+    const auto advance = [&](double ds, VectorXd& next) {
+        next = z + ds * slope;
         return constrained_newton(p, flux, active, (at + ds) * direction, next);
     };
     while (at < force_limit - 1e-12 * force_limit) {
         double ds = std::min(step, force_limit - at);
         if (next_stop < stops.size() && stops[next_stop] > at + land) ds = std::min(ds, stops[next_stop] - at);
         VectorXd next;
+        if (!tangent()) break;
         bool ok = advance(ds, next);
         // Shorter steps near the end of the branch, down to a relative 1e-9.
         while (!ok && ds > 1e-9 * force_limit) {
@@ -484,30 +525,63 @@ FluxLimitedRay trace_flux_limited(const PowerOptimalProblem& p, const FluxMap& f
             ok = advance(ds, next);
         }
         if (!ok) break;
-        const VectorXd b = flux.per_current * next.head(s);
+        // The free rows only: a held row sits at B_sat to round-off.
+        const auto free_peak = [&](const VectorXd& at_z, Eigen::Index* row) {
+            const VectorXd b = flux.per_current * at_z.head(s);
+            double peak = -1;
+            for (Eigen::Index r = 0; r < b.size(); ++r) {
+                if (std::any_of(active.begin(), active.end(), [&](const Active& a) { return a.row == r; })) continue;
+                if (std::abs(b(r)) > peak) {
+                    peak = std::abs(b(r));
+                    *row = r;
+                }
+            }
+            return peak / flux.saturation - 1;
+        };
         Eigen::Index worst = 0;
-        const double over = b.cwiseAbs().maxCoeff(&worst) / flux.saturation;
-        const bool already = std::any_of(active.begin(), active.end(), [&](const Active& a) { return a.row == worst; });
-        if (over > 1 + 1e-12 && !already) {
-            // A new row reaches B_sat inside this step: bisect to where, then hold it there.
-            double lo = 0, hi = ds;
+        double over = free_peak(next, &worst);
+        if (over > 1e-12) {
+            // A new row reaches B_sat inside this step: find where by
+            // regula falsi (Illinois) on the free rows' peak, smooth along
+            // the step except where two rows swap, then hold it there.
+            // Bisection took ~45 steps of Newton per event here, regula falsi ~6.
+            double lo = 0, hi = ds, f_lo = free_peak(z, &worst), f_hi = over;
+            Eigen::Index at_hi = worst;
+            free_peak(next, &at_hi);
             VectorXd below = z;
+            int side = 0;
             for (int it = 0; it < 60 && hi - lo > 1e-13 * force_limit; ++it) {
-                const double mid = 0.5 * (lo + hi);
+                double mid = std::isfinite(f_hi) && f_hi > f_lo ? (lo * f_hi - hi * f_lo) / (f_hi - f_lo) : 0.5 * (lo + hi);
+                if (!(mid > lo && mid < hi)) mid = 0.5 * (lo + hi);
                 VectorXd trial;
                 if (!advance(mid, trial)) {
                     hi = mid;
+                    f_hi = std::numeric_limits<double>::quiet_NaN();  // bisect until a point is had again
+                    side = 0;
                     continue;
                 }
-                if ((flux.per_current * trial.head(s)).cwiseAbs().maxCoeff() / flux.saturation > 1) hi = mid;
-                else {
+                Eigen::Index row = 0;
+                const double f_mid = free_peak(trial, &row);
+                if (f_mid > 0) {
+                    hi = mid;
+                    f_hi = f_mid;
+                    at_hi = row;
+                    if (side == 1) f_lo *= 0.5;
+                    side = 1;
+                } else {
                     lo = mid;
+                    f_lo = f_mid;
                     below = trial;
+                    if (side == -1 && std::isfinite(f_hi)) f_hi *= 0.5;
+                    side = -1;
+                    if (f_mid > -1e-13) break;  // at B_sat to round-off
                 }
             }
+            worst = at_hi;
+            const double b_worst = flux.per_current.row(worst).dot(below.head(s));
             at += lo;
             z = below;
-            active.push_back({worst, b(worst) > 0 ? 1.0 : -1.0});
+            active.push_back({worst, b_worst > 0 ? 1.0 : -1.0});
             VectorXd extended(z.size() + 1);
             extended << z, 0.0;
             z = extended;

@@ -7,6 +7,7 @@
 
 #include <numbers>
 
+#include "example_compilations.hpp"
 #include "pipeline.hpp"
 #include "solve/power_optimal_inverse.hpp"
 
@@ -17,7 +18,7 @@ using namespace ambc;
 using namespace ambc::solve;
 
 TEST(FluxLimitedPoints, StopsAreConstrainedKktPointsWithinBSat) {
-    static const Compilation c = compile_spec_file(std::string(AMBC_SOURCE_DIR) + "/specs/radial8_power.yaml");
+    const Compilation& c = ambc::test_examples::radial8_power_compilation();
     const auto& p = c.power_optimal->problem;
     const FluxMap flux = flux_map(c.model, c.nominal);
     for (double theta : {0.0, 0.3, std::numbers::pi / 8, 1.0}) {

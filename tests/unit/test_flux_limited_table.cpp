@@ -10,6 +10,7 @@
 #include <numbers>
 #include <random>
 
+#include "example_compilations.hpp"
 #include "pipeline.hpp"
 #include "solve/flux_limited_table.hpp"
 #include "solve/power_optimal_inverse.hpp"
@@ -21,10 +22,7 @@ using Eigen::VectorXd;
 using namespace ambc;
 using namespace ambc::solve;
 
-const Compilation& radial8_power() {
-    static const Compilation c = compile_spec_file(std::string(AMBC_SOURCE_DIR) + "/specs/radial8_power.yaml");
-    return c;
-}
+const Compilation& radial8_power() { return ambc::test_examples::radial8_power_compilation(); }
 
 VectorXd unit(double theta) {
     VectorXd u(2);

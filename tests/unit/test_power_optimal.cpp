@@ -10,6 +10,7 @@
 #include <fstream>
 #include <numbers>
 
+#include "example_compilations.hpp"
 #include "pipeline.hpp"
 #include "power_optimal_grid.hpp"
 #include "solve/direct_minimisation.hpp"
@@ -25,10 +26,7 @@ using namespace ambc::solve;
 
 std::string spec_path(const std::string& name) { return std::string(AMBC_SOURCE_DIR) + "/specs/" + name + ".yaml"; }
 
-const Compilation& radial8_power() {
-    static const Compilation c = compile_spec_file(spec_path("radial8_power"));
-    return c;
-}
+const Compilation& radial8_power() { return ambc::test_examples::radial8_power_compilation(); }
 
 // Eq 18 in nondimensional form with i_o = c{1, 1} (eq 20), Q = I.
 PowerOptimalProblem one_dof(double c) {
