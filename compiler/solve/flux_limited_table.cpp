@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -92,16 +93,26 @@ struct RayNodesAtCapacity {
 };
 
 // Runs f(0..count−1) on both cores; results land by index, so nothing
-// depends on scheduling.
+// depends on scheduling. An exception (of the lowest index) is rethrown on
+// the calling thread once both are done.
 template <typename F>
 void in_parallel(int count, const F& f) {
     std::atomic<int> next{0};
+    std::vector<std::exception_ptr> failed(static_cast<std::size_t>(std::max(count, 0)));
     const auto work = [&] {
-        for (int i = next++; i < count; i = next++) f(i);
+        for (int i = next++; i < count; i = next++) {
+            try {
+                f(i);
+            } catch (...) {
+                failed[static_cast<std::size_t>(i)] = std::current_exception();
+            }
+        }
     };
     std::thread helper(work);
     work();
     helper.join();
+    for (const auto& e : failed)
+        if (e) std::rethrow_exception(e);
 }
 
 }  // namespace
