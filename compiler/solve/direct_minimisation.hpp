@@ -14,10 +14,14 @@ namespace ambc::solve {
 struct DirectResult {
     Eigen::VectorXd currents;
     double constraint_error = 0;  // max |i'Y_j i − f_j| / force scale
+    double flux_ratio = 0;        // max |B_r|/B_sat, with a flux map
     int outer_iterations = 0;
 };
 
-// Throws PowerOptimalError when it does not converge.
-DirectResult direct_minimise(const PowerOptimalProblem& problem, const Eigen::VectorXd& force);
+// Throws PowerOptimalError when it does not converge. With `flux`, also
+// |B_r| ≤ B_sat for every row of the flux map, as inequalities (the
+// flux-limited problem; multipliers max(0, μ + ρc), the same method).
+DirectResult direct_minimise(const PowerOptimalProblem& problem, const Eigen::VectorXd& force,
+                             const FluxMap* flux = nullptr);
 
 }  // namespace ambc::solve

@@ -12,6 +12,7 @@
 
 #include "example_compilations.hpp"
 #include "pipeline.hpp"
+#include "solve/direct_minimisation.hpp"
 #include "solve/flux_limited_table.hpp"
 #include "solve/power_optimal_inverse.hpp"
 #include "spec/spec_reader.hpp"
@@ -152,6 +153,35 @@ inverse:
     const VectorXd plus = interpolate_flux_limited(t, VectorXd::Constant(1, 0.7 * t.capacity[0]));
     const VectorXd minus = interpolate_flux_limited(t, VectorXd::Constant(1, -0.7 * t.capacity[0]));
     EXPECT_NEAR(plus(0), minus(1), 1e-9);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(FluxLimitedTable, DirectMinimisationWithFluxLimitsAgreesWithTheNodes) {
+    // The independent check of issue 4, with the flux limits: an augmented
+    // Lagrangian on min (i − i_o)'Q(i − i_o), i'Y_j i = f_j, |B_r| ≤ B_sat,
+    // started from the bias (no continuation, no table), at node forces
+    // past the unconstrained map's saturation and at the capacity.
+    const auto& c = radial8_power();
+    const auto& p = c.power_optimal->problem;
+    const auto& t = *c.power_optimal->flux_limited;
+    const FluxMap flux = flux_map(c.model, c.nominal);
+    const auto s = static_cast<std::size_t>(t.set_count), magnitudes = static_cast<std::size_t>(t.magnitudes);
+    double worst = 0;
+    for (std::size_t a : {0UL, 7UL, 19UL, 33UL}) {
+        const double theta = angle_of_diamond(std::fmod(t.node_diamond[a], 4.0), nullptr);
+        for (std::size_t m : {magnitudes / 2, magnitudes - 3, magnitudes - 2}) {
+            const double tm = static_cast<double>(m) / static_cast<double>(magnitudes - 1);
+            const VectorXd f = t.capacity[a] * flux_limited_rho(tm) * unit(theta);
+            const Eigen::Map<const VectorXd> node(t.values.data() + (a * magnitudes + m) * s, t.set_count);
+            const DirectResult direct = direct_minimise(p, f, &flux);
+            EXPECT_LE(direct.flux_ratio, 1 + 1e-9);
+            worst = std::max(worst, (direct.currents - node).norm() / node.norm());
+        }
+    }
+    EXPECT_LT(worst, 1e-6);
 }
 
 }  // namespace
