@@ -8,12 +8,49 @@ namespace {
 
 using GiNaC::ex;
 
+// Cost model behind the way derive() builds its expressions: every new
+// product GiNaC evaluates re-evaluates each of its powered factors (g_j^-1,
+// the circuit's (Σ A_k/g_k)^-1, sqrt(2), (N I - u)^2), and each such power
+// evaluation scans its base for an integer content (gcd/lcm of every
+// coefficient) or tests a number for a perfect square. So the derivation
+// builds each distinct product once and sums terms in one add, instead of
+// chains of binary products, negations and +=. The trees are the ones the
+// straightforward formulas give (GiNaC's evaluated form is canonical), so the
+// emitted code does not change.
+
 const ex& mu0() {
     static const ex value = 4 * GiNaC::Pi / GiNaC::numeric(10000000);
     return value;
 }
 
+const ex& inverse_two_mu0() {
+    static const ex value = GiNaC::pow(2 * mu0(), -1);
+    return value;
+}
+
 }  // namespace
+
+ex derivative(const ex& e, const GiNaC::symbol& q) {
+    if (!e.has(q)) return 0;
+    if (GiNaC::is_exactly_a<GiNaC::add>(e)) {
+        GiNaC::exvector terms;
+        for (const auto& term : e)
+            if (term.has(q)) terms.push_back(derivative(term, q));
+        return GiNaC::dynallocate<GiNaC::add>(terms);
+    }
+    if (GiNaC::is_exactly_a<GiNaC::mul>(e)) {
+        GiNaC::exvector terms;
+        for (std::size_t i = 0; i < e.nops(); ++i) {
+            if (!e.op(i).has(q)) continue;
+            GiNaC::exvector factors;
+            for (std::size_t f = 0; f < e.nops(); ++f) factors.push_back(f == i ? derivative(e.op(f), q) : e.op(f));
+            terms.push_back(GiNaC::dynallocate<GiNaC::mul>(factors));
+        }
+        return GiNaC::dynallocate<GiNaC::add>(terms);
+    }
+    return e.diff(q);
+}
+
 
 MagneticModel derive(const ir::Actuator& actuator) {
     MagneticModel model;
@@ -39,25 +76,36 @@ MagneticModel derive(const ir::Actuator& actuator) {
     model.energy_diagonal_gradient.assign(p, std::vector<ex>(n));
     for (std::size_t j = 0; j < n; ++j) {
         const auto& pole = a.poles[j];
+        const ex area_over_two_mu0 = pole.area * inverse_two_mu0();  // A_j/(2 mu0)
         model.gaps.push_back(pole.gap);
-        model.energy_diagonal.push_back(pole.gap * pole.area / (2 * mu0()));
+        model.energy_diagonal.push_back(pole.gap * area_over_two_mu0);
         for (std::size_t k = 0; k < p; ++k) {
-            const ex dg = pole.gap.diff(GiNaC::ex_to<GiNaC::symbol>(model.position[k]));
+            const ex dg = derivative(pole.gap, GiNaC::ex_to<GiNaC::symbol>(model.position[k]));
             model.gap_gradient[k][j] = dg;
-            model.energy_diagonal_gradient[k][j] = dg * pole.area / (2 * mu0());
+            model.energy_diagonal_gradient[k][j] = dg * area_over_two_mu0;
         }
     }
 
+    // I = K Î. A column of K holds few distinct values (a ring's has two), so
+    // each product K_jk Î_k is built once per value.
+    std::vector<std::vector<std::pair<ex, ex>>> current_terms(m);  // [k]: (K_jk, K_jk Î_k)
+    const auto current_term = [&](std::size_t k, const ex& coefficient) -> ex {
+        for (const auto& [value, term] : current_terms[k])
+            if (value.is_equal(coefficient)) return term;
+        current_terms[k].emplace_back(coefficient, coefficient * model.currents[k]);
+        return current_terms[k].back().second;
+    };
     for (std::size_t j = 0; j < n; ++j) {
-        ex current = 0;
-        for (std::size_t k = 0; k < m; ++k)
-            current += model.coils.K(static_cast<unsigned>(j), static_cast<unsigned>(k)) * model.currents[k];
-        model.pole_currents.push_back(current);
+        GiNaC::exvector terms;
+        for (std::size_t k = 0; k < m; ++k) {
+            const ex& coefficient = model.coils.K(static_cast<unsigned>(j), static_cast<unsigned>(k));
+            if (!coefficient.is_zero()) terms.push_back(current_term(k, coefficient));
+        }
+        model.pole_currents.push_back(GiNaC::dynallocate<GiNaC::add>(terms));
     }
 
     // Closed-form V(q) and B(Î, q), circuit by circuit (see the header). Each
-    // 1/g_j is built once and shared: GiNaC normalises every new power of a
-    // sum, and that normalisation is most of the derivation's cost.
+    // 1/g_j, mu0/g_j, P_k N_k/S and -u is built once and shared.
     std::vector<ex> inverse_gap, permeance;  // 1/g_j, P_j/mu0 = A_j/g_j
     for (const auto& pole : a.poles) {
         inverse_gap.push_back(GiNaC::pow(pole.gap, -1));
@@ -66,39 +114,42 @@ MagneticModel derive(const ir::Actuator& actuator) {
     model.V = GiNaC::matrix(static_cast<unsigned>(n), static_cast<unsigned>(n));
     model.flux.assign(n, 0);
     for (const auto& circuit : a.circuits) {
-        ex permeance_sum = 0;
-        ex weighted_mmf = 0;
+        GiNaC::exvector permeances, weighted_mmfs;
         for (int j : circuit.poles) {
             const auto uj = static_cast<std::size_t>(j);
-            permeance_sum += permeance[uj];
-            weighted_mmf += permeance[uj] * a.poles[uj].turns * model.pole_currents[uj];
+            permeances.push_back(permeance[uj]);
+            weighted_mmfs.push_back(permeance[uj] * a.poles[uj].turns * model.pole_currents[uj]);
         }
-        const ex inverse_sum = GiNaC::pow(permeance_sum, -1);
-        const ex node_potential = weighted_mmf * inverse_sum;
-        std::vector<ex> share;  // P_k N_k / S: how much of pole k's mmf every pole of the circuit sees
+        const ex inverse_sum = GiNaC::pow(GiNaC::dynallocate<GiNaC::add>(permeances), -1);
+        const ex minus_node_potential = -(GiNaC::dynallocate<GiNaC::add>(weighted_mmfs) * inverse_sum);
+        std::vector<ex> minus_share;  // -P_k N_k / S: how much of pole k's mmf every pole of the circuit sees
         for (int k : circuit.poles)
-            share.push_back(permeance[static_cast<std::size_t>(k)] * a.poles[static_cast<std::size_t>(k)].turns *
-                            inverse_sum);
+            minus_share.push_back(-(permeance[static_cast<std::size_t>(k)] * a.poles[static_cast<std::size_t>(k)].turns *
+                                    inverse_sum));
         for (int j : circuit.poles) {
             const auto& pole = a.poles[static_cast<std::size_t>(j)];
             const auto uj = static_cast<unsigned>(j);
             const ex scale = mu0() * inverse_gap[uj];
-            model.flux[uj] = scale * (pole.turns * model.pole_currents[uj] - node_potential);
+            model.flux[uj] = scale * (pole.turns * model.pole_currents[uj] + minus_node_potential);
             for (std::size_t t = 0; t < circuit.poles.size(); ++t) {
                 const int k = circuit.poles[t];
-                model.V(uj, static_cast<unsigned>(k)) = j == k ? scale * (pole.turns - share[t]) : -scale * share[t];
+                model.V(uj, static_cast<unsigned>(k)) =
+                    j == k ? scale * (pole.turns + minus_share[t]) : scale * minus_share[t];
             }
         }
     }
 
     std::vector<ex> flux_squared;
     for (const auto& b : model.flux) flux_squared.push_back(GiNaC::pow(b, 2));
-    model.energy = 0;
-    for (std::size_t j = 0; j < n; ++j) model.energy += model.energy_diagonal[j] * flux_squared[j];
+    GiNaC::exvector energy_terms;
+    for (std::size_t j = 0; j < n; ++j) energy_terms.push_back(model.energy_diagonal[j] * flux_squared[j]);
+    model.energy = GiNaC::dynallocate<GiNaC::add>(energy_terms);
     for (std::size_t k = 0; k < p; ++k) {
-        ex f = 0;
-        for (std::size_t j = 0; j < n; ++j) f -= model.energy_diagonal_gradient[k][j] * flux_squared[j];
-        model.force.push_back(f);
+        GiNaC::exvector force_terms;  // F_k = -Σ_j (D_k)_jj B_j^2 (eq 13)
+        for (std::size_t j = 0; j < n; ++j)
+            if (!model.energy_diagonal_gradient[k][j].is_zero())
+                force_terms.push_back(-model.energy_diagonal_gradient[k][j] * flux_squared[j]);
+        model.force.push_back(GiNaC::dynallocate<GiNaC::add>(force_terms));
     }
     return model;
 }

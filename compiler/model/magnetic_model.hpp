@@ -57,4 +57,10 @@ struct MagneticModel {
 
 MagneticModel derive(const ir::Actuator& actuator);
 
+// ∂e/∂q, the same expression as e.diff(q), without GiNaC's product rule over
+// factors free of q: mul::derivative builds, evaluates and discards a zero
+// term for each of them (for a sqrt(2) with a perfect-square test), which made
+// the gap gradients a large part of derive().
+GiNaC::ex derivative(const GiNaC::ex& e, const GiNaC::symbol& q);
+
 }  // namespace ambc::model

@@ -1,6 +1,7 @@
 #include "solve/nominal.hpp"
 
 #include <cmath>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -10,11 +11,38 @@ namespace {
 
 using GiNaC::ex;
 
-Eigen::VectorXd to_double_vector(const std::vector<ex>& exact, const GiNaC::exmap& at) {
-    Eigen::VectorXd v(static_cast<Eigen::Index>(exact.size()));
-    for (std::size_t i = 0; i < exact.size(); ++i) v(static_cast<Eigen::Index>(i)) = solve::to_double(exact[i].subs(at));
-    return v;
-}
+// to_double() with a memory: a model's per-pole numbers repeat (a ring's
+// gradients are ±cos θ of a few angles, K's columns hold two values each), and
+// every 30-digit evalf of a sqrt(2) or a cos(π/8) costs as much as the rest of
+// the nominal evaluation. The values are to_double's, so nothing changes.
+class Evaluator {
+public:
+    explicit Evaluator(const GiNaC::exmap& at) : at_(at) {}
+
+    double operator()(const ex& exact) {
+        if (GiNaC::is_exactly_a<GiNaC::numeric>(exact)) return solve::to_double(exact);
+        const auto [it, inserted] = values_.try_emplace(exact, 0.0);
+        if (inserted) it->second = solve::to_double(exact.subs(at_, GiNaC::subs_options::no_pattern));
+        return it->second;
+    }
+
+    Eigen::VectorXd operator()(const std::vector<ex>& exact) {
+        Eigen::VectorXd v(static_cast<Eigen::Index>(exact.size()));
+        for (std::size_t i = 0; i < exact.size(); ++i) v(static_cast<Eigen::Index>(i)) = (*this)(exact[i]);
+        return v;
+    }
+
+    Eigen::MatrixXd operator()(const GiNaC::matrix& exact) {
+        Eigen::MatrixXd m(exact.rows(), exact.cols());
+        for (unsigned r = 0; r < exact.rows(); ++r)
+            for (unsigned c = 0; c < exact.cols(); ++c) m(r, c) = (*this)(exact(r, c));
+        return m;
+    }
+
+private:
+    const GiNaC::exmap& at_;
+    std::map<ex, double, GiNaC::ex_is_less> values_;
+};
 
 // Products of correctly rounded factors leave round-off (~1e-20) where the
 // exact entry is zero; that noise would print as data. Entries this far below
@@ -61,25 +89,26 @@ NominalModel evaluate_nominal(const model::MagneticModel& model) {
     const auto n = static_cast<Eigen::Index>(model.pole_count);
     const auto p = model.dof_count;
     const double mu0 = to_double(4 * GiNaC::Pi / GiNaC::numeric(10000000));
+    Evaluator value(at);
 
-    nominal.gaps = to_double_vector(model.gaps, at);
+    nominal.gaps = value(model.gaps);
     Eigen::VectorXd area(n), turns(n);
     for (Eigen::Index j = 0; j < n; ++j) {
-        area(j) = to_double(actuator.poles[static_cast<std::size_t>(j)].area);
-        turns(j) = to_double(actuator.poles[static_cast<std::size_t>(j)].turns);
+        area(j) = value(actuator.poles[static_cast<std::size_t>(j)].area);
+        turns(j) = value(actuator.poles[static_cast<std::size_t>(j)].turns);
     }
     std::vector<Eigen::VectorXd> dg(p);                                        // dg/dq_k
     std::vector<std::vector<Eigen::VectorXd>> ddg(p, std::vector<Eigen::VectorXd>(p));  // d2g/dq_j dq_k
     for (std::size_t k = 0; k < p; ++k) {
-        dg[k] = to_double_vector(model.gap_gradient[k], at);
+        dg[k] = value(model.gap_gradient[k]);
         const auto& qk = GiNaC::ex_to<GiNaC::symbol>(model.position[k]);
         for (std::size_t j = 0; j < p; ++j) {
             std::vector<ex> second;
-            for (const auto& e : model.gap_gradient[j]) second.push_back(e.diff(qk));
-            ddg[j][k] = to_double_vector(second, at);
+            for (const auto& e : model.gap_gradient[j]) second.push_back(model::derivative(e, qk));
+            ddg[j][k] = value(second);
         }
     }
-    nominal.K = to_double(model.coils.K, {});
+    nominal.K = value(model.coils.K);
 
     // B_j = mu0/g_j (N_j I_j - u), u = sum P_k N_k I_k / S, P_k = A_k/g_k, S = sum P_k
     // (see model/magnetic_model.hpp), and its derivative along dq_k.
