@@ -1,5 +1,6 @@
 #include "model/magnetic_model.hpp"
 
+#include <algorithm>
 #include <string>
 
 namespace ambc::model {
@@ -52,6 +53,48 @@ ex disjoint_product(const ex& a, const ex& b) {
         return product;
     product.setflag(GiNaC::status_flags::evaluated);
     return product;
+}
+
+// A sum stores each term as (product without its number, number). Adding an
+// evaluated c*x to a sum makes GiNaC copy x out of it and evaluate the copy
+// again, every power in it included; sums built from these pairs skip that.
+struct SumTerm {
+    ex product;  // numeric coefficient 1 (or a symbol, or any non-product)
+    GiNaC::numeric coefficient;
+};
+
+GiNaC::numeric coefficient_of(const ex& e) {
+    if (!GiNaC::is_exactly_a<GiNaC::mul>(e)) return 1;
+    const ex last = e.op(e.nops() - 1);
+    return GiNaC::is_exactly_a<GiNaC::numeric>(last) ? GiNaC::ex_to<GiNaC::numeric>(last) : GiNaC::numeric(1);
+}
+
+// e = coefficient * product; one evaluation to strip the number. A sum is
+// kept whole (GiNaC flattens it into the enclosing sum).
+SumTerm as_term(const ex& e) {
+    if (GiNaC::is_exactly_a<GiNaC::numeric>(e)) return {1, GiNaC::ex_to<GiNaC::numeric>(e)};
+    const GiNaC::numeric c = coefficient_of(e);
+    return {c.is_equal(1) ? e : e * c.inverse(), c};
+}
+
+ex sum(const std::vector<SumTerm>& terms) {
+    const bool nested_sum = std::any_of(terms.begin(), terms.end(),
+                                        [](const SumTerm& t) { return GiNaC::is_exactly_a<GiNaC::add>(t.product); });
+    if (nested_sum) {  // let GiNaC flatten it
+        GiNaC::exvector all;
+        for (const auto& t : terms) all.push_back(t.product * t.coefficient);
+        return GiNaC::dynallocate<GiNaC::add>(all);
+    }
+    GiNaC::epvector pairs;
+    GiNaC::numeric constant = 0;
+    for (const auto& t : terms) {
+        if (t.coefficient.is_zero()) continue;
+        if (GiNaC::is_exactly_a<GiNaC::numeric>(t.product))
+            constant += t.coefficient * GiNaC::ex_to<GiNaC::numeric>(t.product);
+        else
+            pairs.emplace_back(t.product, t.coefficient);
+    }
+    return GiNaC::dynallocate<GiNaC::add>(std::move(pairs), constant);
 }
 
 }  // namespace
@@ -113,21 +156,22 @@ MagneticModel derive(const ir::Actuator& actuator) {
     }
 
     // I = K Î. A column of K holds few distinct values (a ring's has two), so
-    // each product K_jk Î_k is built once per value.
-    std::vector<std::vector<std::pair<ex, ex>>> current_terms(m);  // [k]: (K_jk, K_jk Î_k)
-    const auto current_term = [&](std::size_t k, const ex& coefficient) -> ex {
+    // each product K_jk Î_k is built (and split into its sum pair) once per value.
+    std::vector<std::vector<std::pair<ex, SumTerm>>> current_terms(m);  // [k]: (K_jk, K_jk Î_k)
+    const auto current_term = [&](std::size_t k, const ex& coefficient) -> const SumTerm& {
         for (const auto& [value, term] : current_terms[k])
             if (value.is_equal(coefficient)) return term;
-        current_terms[k].emplace_back(coefficient, coefficient * model.currents[k]);
+        current_terms[k].emplace_back(coefficient, as_term(coefficient * model.currents[k]));
         return current_terms[k].back().second;
     };
+    std::vector<std::vector<SumTerm>> pole_current_terms(n);  // kept for the fluxes' sums
     for (std::size_t j = 0; j < n; ++j) {
-        GiNaC::exvector terms;
+        std::vector<SumTerm>& terms = pole_current_terms[j];
         for (std::size_t k = 0; k < m; ++k) {
             const ex& coefficient = model.coils.K(static_cast<unsigned>(j), static_cast<unsigned>(k));
             if (!coefficient.is_zero()) terms.push_back(current_term(k, coefficient));
         }
-        model.pole_currents.push_back(GiNaC::dynallocate<GiNaC::add>(terms));
+        model.pole_currents.push_back(sum(terms));
     }
 
     // Closed-form V(q) and B(Î, q), circuit by circuit (see the header). Each
@@ -147,7 +191,8 @@ MagneticModel derive(const ir::Actuator& actuator) {
             weighted_mmfs.push_back(permeance[uj] * a.poles[uj].turns * model.pole_currents[uj]);
         }
         const ex inverse_sum = GiNaC::pow(GiNaC::dynallocate<GiNaC::add>(permeances), -1);
-        const ex minus_node_potential = -(GiNaC::dynallocate<GiNaC::add>(weighted_mmfs) * inverse_sum);
+        // -u enters every pole's flux sum: split once, not re-evaluated n times.
+        const SumTerm minus_node_potential = as_term(-(GiNaC::dynallocate<GiNaC::add>(weighted_mmfs) * inverse_sum));
         std::vector<ex> minus_share;  // -P_k N_k / S: how much of pole k's mmf every pole of the circuit sees
         for (int k : circuit.poles)
             minus_share.push_back(-(permeance[static_cast<std::size_t>(k)] * a.poles[static_cast<std::size_t>(k)].turns *
@@ -156,7 +201,16 @@ MagneticModel derive(const ir::Actuator& actuator) {
             const auto& pole = a.poles[static_cast<std::size_t>(j)];
             const auto uj = static_cast<unsigned>(j);
             const ex scale = mu0() * inverse_gap[uj];
-            model.flux[uj] = scale * (pole.turns * model.pole_currents[uj] + minus_node_potential);
+            std::vector<SumTerm> mmf;  // N_j I_j - u
+            const bool numeric_turns = GiNaC::is_exactly_a<GiNaC::numeric>(pole.turns);
+            if (numeric_turns) {
+                for (const auto& t : pole_current_terms[uj])
+                    mmf.push_back({t.product, GiNaC::ex_to<GiNaC::numeric>(pole.turns) * t.coefficient});
+            } else {
+                mmf.push_back({pole.turns * model.pole_currents[uj], 1});
+            }
+            mmf.push_back(minus_node_potential);
+            model.flux[uj] = scale * sum(mmf);
             for (std::size_t t = 0; t < circuit.poles.size(); ++t) {
                 const int k = circuit.poles[t];
                 model.V(uj, static_cast<unsigned>(k)) =
