@@ -4,6 +4,8 @@
 // GiNaC's diff().
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "model/coil_basis.hpp"
@@ -87,6 +89,51 @@ TEST(ModelDerivative, SameExpressionAsGiNaCDiff) {
                 EXPECT_TRUE(ambc::model::derivative(first, r).is_equal(e.diff(q).diff(r)))
                     << "d2/d" << q << "d" << r << " " << e;
         }
+    }
+}
+
+}  // namespace
+
+namespace {
+
+// V(q) built the plain way (eq 9 in closed form): within a circuit
+// mu0/g_j (N_j δ_jk - P_k N_k / S), S = Σ P over that circuit; 0 across circuits.
+ex plain_v_entry(const ambc::ir::Actuator& a, unsigned j, unsigned k) {
+    const ex mu0 = 4 * GiNaC::Pi / GiNaC::numeric(10000000);
+    for (const auto& circuit : a.circuits) {
+        const auto has = [&](unsigned pole) {
+            return std::find(circuit.poles.begin(), circuit.poles.end(), static_cast<int>(pole)) != circuit.poles.end();
+        };
+        if (!has(j)) continue;
+        if (!has(k)) return 0;
+        ex s = 0;
+        for (int pole : circuit.poles) s += a.poles[static_cast<unsigned>(pole)].area / a.poles[static_cast<unsigned>(pole)].gap;
+        const ex share = a.poles[k].area / a.poles[k].gap * a.poles[k].turns / s;
+        return mu0 / a.poles[j].gap * ((j == k ? a.poles[j].turns : ex(0)) - share);
+    }
+    return 0;
+}
+
+// derive() marks V's off-diagonal products evaluated instead of evaluating
+// them; they must be the very expressions plain arithmetic gives, both when
+// the two gaps differ (radial8) and when two poles share a gap (horseshoe1dof,
+// where the product must be evaluated after all).
+TEST(DerivationFastPath, VEntriesAreThePlainProducts) {
+    for (const char* name : {"radial8", "horseshoe1dof"}) {
+        const auto actuator = spec(name);
+        const auto model = ambc::model::derive(actuator);
+        GiNaC::exmap off_nominal;
+        for (const auto& dof : actuator.dofs) off_nominal[dof.symbol] = GiNaC::numeric(1, 7000);
+        for (unsigned j = 0; j < model.pole_count; ++j)
+            for (unsigned k = 0; k < model.pole_count; ++k) {
+                const ex plain = plain_v_entry(actuator, j, k);
+                EXPECT_TRUE(model.V(j, k).is_equal(plain)) << name << " V(" << j << "," << k << ") = " << model.V(j, k)
+                                                           << ", plainly " << plain;
+                EXPECT_NEAR(ambc::solve::to_double(model.V(j, k).subs(off_nominal)),
+                            ambc::solve::to_double(plain.subs(off_nominal)),
+                            1e-12 * std::abs(ambc::solve::to_double(plain.subs(off_nominal))) + 1e-300)
+                    << name << " V(" << j << "," << k << ") off nominal";
+            }
     }
 }
 
