@@ -100,26 +100,24 @@ ex sum(const std::vector<SumTerm>& terms) {
 }  // namespace
 
 ex derivative(const ex& e, const GiNaC::symbol& q) {
-    if (!e.has(q)) return 0;
-    if (GiNaC::is_exactly_a<GiNaC::add>(e)) {
-        GiNaC::exvector terms;
-        for (const auto& term : e)
-            if (term.has(q)) terms.push_back(derivative(term, q));
-        return GiNaC::dynallocate<GiNaC::add>(terms);
-    }
-    if (GiNaC::is_exactly_a<GiNaC::mul>(e)) {
-        GiNaC::exvector terms;
-        for (std::size_t i = 0; i < e.nops(); ++i) {
-            if (!e.op(i).has(q)) continue;
-            GiNaC::exvector factors;
-            for (std::size_t f = 0; f < e.nops(); ++f) factors.push_back(f == i ? derivative(e.op(f), q) : e.op(f));
+    // Each operand is taken out once: op(i) of a sum or product builds and
+    // evaluates that term or power anew (a sqrt(2) factor: a perfect-square test).
+    const bool sum = GiNaC::is_exactly_a<GiNaC::add>(e);
+    if (!sum && !GiNaC::is_exactly_a<GiNaC::mul>(e)) return e.has(q) ? e.diff(q) : ex(0);
+    GiNaC::exvector operands(e.begin(), e.end());
+    GiNaC::exvector terms;
+    for (std::size_t i = 0; i < operands.size(); ++i) {
+        if (!operands[i].has(q)) continue;
+        if (sum) {
+            terms.push_back(derivative(operands[i], q));
+        } else {  // product rule, over the factors that depend on q only
+            GiNaC::exvector factors = operands;
+            factors[i] = derivative(operands[i], q);
             terms.push_back(GiNaC::dynallocate<GiNaC::mul>(factors));
         }
-        return GiNaC::dynallocate<GiNaC::add>(terms);
     }
-    return e.diff(q);
+    return GiNaC::dynallocate<GiNaC::add>(terms);
 }
-
 
 MagneticModel derive(const ir::Actuator& actuator) {
     MagneticModel model;
