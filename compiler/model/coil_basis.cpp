@@ -1,5 +1,7 @@
 #include "model/coil_basis.hpp"
 
+#include "model/evaluated_product.hpp"
+
 #include <algorithm>
 #include <type_traits>
 
@@ -101,9 +103,11 @@ void remove_null_space(const ir::Actuator& actuator, const GiNaC::matrix& k_sets
         return;
     }
 
-    // One 1/sqrt(|u_j|^2) per column, shared by all its entries.
+    // One 1/sqrt(|u_j|^2) per column, shared by all its entries, built as one
+    // power: 1/sqrt(x) evaluates the root twice, and each time GiNaC computes
+    // the root in floating point to see whether it is exact.
     std::vector<ex> inverse_norm(rank);
-    for (unsigned j = 0; j < rank; ++j) inverse_norm[j] = 1 / GiNaC::sqrt(ex(norm_squared[j]));
+    for (unsigned j = 0; j < rank; ++j) inverse_norm[j] = GiNaC::pow(ex(norm_squared[j]), GiNaC::numeric(-1, 2));
     // K = K_sets Q: every pole is in exactly one set, so row r of K is its set's
     // row of Q with the set's sign; no general matrix product needed.
     // A column holds few distinct values (a ring's has two), and every product
@@ -112,7 +116,10 @@ void remove_null_space(const ir::Actuator& actuator, const GiNaC::matrix& k_sets
     const auto entry = [&](unsigned j, const Scalar& coefficient) -> ex {
         for (const auto& [value, product] : built[j])
             if (value.is_equal(coefficient)) return product;
-        built[j].emplace_back(coefficient, ex(coefficient) * inverse_norm[j]);
+        if constexpr (std::is_same_v<Scalar, numeric>)  // a number times n^(1/2)/n: nothing to re-evaluate
+            built[j].emplace_back(coefficient, scaled_product(coefficient, inverse_norm[j]));
+        else
+            built[j].emplace_back(coefficient, ex(coefficient) * inverse_norm[j]);
         return built[j].back().second;
     };
     basis.K = GiNaC::matrix(n, rank);

@@ -1,5 +1,7 @@
 #include "model/magnetic_model.hpp"
 
+#include "model/evaluated_product.hpp"
+
 #include <algorithm>
 #include <string>
 
@@ -27,32 +29,6 @@ const ex& mu0() {
 const ex& inverse_two_mu0() {
     static const ex value = GiNaC::pow(2 * mu0(), -1);
     return value;
-}
-
-// The number of non-numeric factors of a product. Taken by basic& because
-// wrapping a not yet evaluated product in an ex would evaluate it; and only
-// the last operand is looked at, since op(i) of a powered factor builds and
-// evaluates that power (the last operand is the numeric coefficient if any).
-std::size_t factor_count(const GiNaC::basic& product) {
-    const std::size_t operands = product.nops();
-    return GiNaC::is_exactly_a<GiNaC::numeric>(product.op(operands - 1)) ? operands - 1 : operands;
-}
-
-// a*b for two evaluated products with no base in common (mu0/g_j times
-// -P_k N_k/S for j != k: the off-diagonal entries of V). Their factors are
-// already in GiNaC's evaluated form, and with no base shared the merged,
-// sorted factor list is the evaluated form of the product too: mul::eval
-// would only re-evaluate every power in it (the costly part: (Σ A/g)^-1 scans
-// all n terms) to find nothing to change. So the product is marked
-// evaluated as built. If a base is shared after all (two poles with the same
-// gap), the merge combined factors and the product is evaluated normally.
-ex disjoint_product(const ex& a, const ex& b) {
-    if (!GiNaC::is_exactly_a<GiNaC::mul>(a) || !GiNaC::is_exactly_a<GiNaC::mul>(b)) return a * b;
-    const auto& product = GiNaC::dynallocate<GiNaC::mul>(a, b);
-    if (factor_count(product) != factor_count(GiNaC::ex_to<GiNaC::mul>(a)) + factor_count(GiNaC::ex_to<GiNaC::mul>(b)))
-        return product;
-    product.setflag(GiNaC::status_flags::evaluated);
-    return product;
 }
 
 // A sum stores each term as (product without its number, number). Adding an
