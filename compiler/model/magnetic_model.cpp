@@ -175,13 +175,12 @@ MagneticModel derive(const ir::Actuator& actuator) {
             const auto& pole = a.poles[static_cast<std::size_t>(j)];
             const auto uj = static_cast<unsigned>(j);
             const ex scale = mu0() * inverse_gap[uj];
-            std::vector<SumTerm> mmf;  // N_j I_j - u
-            const bool numeric_turns = GiNaC::is_exactly_a<GiNaC::numeric>(pole.turns);
-            if (numeric_turns) {
+            std::vector<SumTerm> mmf;  // N_j I_j - u: numeric turns scale the current's pairs
+            if (GiNaC::is_exactly_a<GiNaC::numeric>(pole.turns)) {
                 for (const auto& t : pole_current_terms[uj])
                     mmf.push_back({t.product, GiNaC::ex_to<GiNaC::numeric>(pole.turns) * t.coefficient});
             } else {
-                mmf.push_back({pole.turns * model.pole_currents[uj], 1});
+                mmf.push_back(as_term(pole.turns * model.pole_currents[uj]));
             }
             mmf.push_back(minus_node_potential);
             model.flux[uj] = scale * sum(mmf);
