@@ -74,9 +74,12 @@ set(AMBC_PRECOMPILED_HEADERS <Eigen/Dense> <ginac/ginac.h> <fmt/format.h> <yaml-
 target_precompile_headers(ambc_compiler PRIVATE ${AMBC_PRECOMPILED_HEADERS})
 # Identical output on every machine: no fused multiply-add contraction.
 target_compile_options(ambc_compiler PUBLIC -Wall -Wextra -ffp-contract=off)
-# GCC 12 reports -Wrestrict on ordinary `"literal" + std::string` (GCC bug 105329).
+# GCC 12 reports -Wrestrict on ordinary `"literal" + std::string` (GCC bug 105329)
+# and, at -O3, -Wstringop-overflow or -Warray-bounds on the same inlined
+# char_traits::copy with a size no string can have: eight false warnings in
+# every clean build. Real out-of-bounds access is the sanitizer pass's job.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  target_compile_options(ambc_compiler PUBLIC -Wno-restrict)
+  target_compile_options(ambc_compiler PUBLIC -Wno-restrict -Wno-stringop-overflow -Wno-array-bounds)
 endif()
 
 # libFuzzer's coverage feedback (fuzz/) needs only the code it fuzzes, the spec

@@ -2,21 +2,13 @@
 
 #include <cmath>
 
+#include "emit/json_values.hpp"
+
 namespace ambc::emit {
 
 namespace {
 
 using json = nlohmann::ordered_json;
-
-json rows(const Eigen::MatrixXd& m) {
-    json out = json::array();
-    for (Eigen::Index r = 0; r < m.rows(); ++r) {
-        json row = json::array();
-        for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
-        out.push_back(row);
-    }
-    return out;
-}
 
 json pole_numbers(const model::MagneticModel& model, const std::vector<int>& poles) {
     json out = json::array();
@@ -49,14 +41,14 @@ json linearization_report(const model::MagneticModel& model, const solve::Linear
         e["feasible"] = c.feasible;
         if (!c.feasible) {
             e["reason"] = c.reason;
-            e["K"] = rows(c.K);
+            e["K"] = matrix_rows(c.K);
             cases.push_back(e);
             continue;
         }
         e["origin"] = c.origin;
         e["solutions_found"] = c.solutions_found;
-        e["W"] = rows(c.W);
-        e["K"] = rows(c.K);
+        e["W"] = matrix_rows(c.W);
+        e["K"] = matrix_rows(c.K);
         e["bias"] = c.bias;
         e["load_capacity"] = c.load_capacity ? json(*c.load_capacity) : json(nullptr);
         e["multistart_load_capacity"] = c.multistart_capacity ? json(*c.multistart_capacity) : json(nullptr);

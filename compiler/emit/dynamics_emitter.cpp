@@ -6,6 +6,7 @@
 
 #include "ambc_version.hpp"
 #include "emit/cxx_codegen.hpp"
+#include "emit/json_values.hpp"
 #include "emit/template_renderer.hpp"
 #include "solve/nominal.hpp"
 
@@ -122,22 +123,6 @@ std::string m_model(const std::string& name, const solve::StateSpace& m, const s
     return s;
 }
 
-json rows(const Eigen::MatrixXd& m) {
-    json out = json::array();
-    for (Eigen::Index r = 0; r < m.rows(); ++r) {
-        json row = json::array();
-        for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
-        out.push_back(row);
-    }
-    return out;
-}
-
-json vector_json(const Eigen::VectorXd& v) {
-    json out = json::array();
-    for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v(i));
-    return out;
-}
-
 json poles_json(const std::vector<cd>& poles) {
     json out = json::array();
     for (const auto& p : poles) out.push_back({p.real(), p.imag()});
@@ -149,11 +134,11 @@ json state_space_json(const solve::StateSpace& m, const std::optional<solve::Dis
     j["states"] = m.states;
     j["inputs"] = m.inputs;
     j["outputs"] = m.outputs;
-    j["A"] = rows(m.A);
-    j["B"] = rows(m.B);
-    j["C"] = rows(m.C);
-    j["D"] = rows(m.D);
-    if (d) j["discrete"] = {{"sample_time", d->sample_time}, {"A", rows(d->A)}, {"B", rows(d->B)}, {"C", rows(d->C)}, {"D", rows(d->D)}};
+    j["A"] = matrix_rows(m.A);
+    j["B"] = matrix_rows(m.B);
+    j["C"] = matrix_rows(m.C);
+    j["D"] = matrix_rows(m.D);
+    if (d) j["discrete"] = {{"sample_time", d->sample_time}, {"A", matrix_rows(d->A)}, {"B", matrix_rows(d->B)}, {"C", matrix_rows(d->C)}, {"D", matrix_rows(d->D)}};
     return j;
 }
 
@@ -333,20 +318,20 @@ void add_dynamics_json(json& report, const model::MagneticModel& model, const so
     json circuits = json::array();
     for (std::size_t c = 0; c < stage.model.circuit_sets.size(); ++c) circuits.push_back(stage.model.circuit_sets[c] + 1);
     report["circuit_coil_sets"] = circuits;
-    report["bias_currents"] = vector_json(e.bias);
-    report["Ki"] = rows(e.Ki_independent);
-    report["Ki_circuits"] = rows(e.Ki);
-    report["Kx"] = rows(e.Kx);
-    report["L"] = rows(e.L);
-    report["L_eigenvalues"] = vector_json(e.inductance_eigenvalues);
-    report["L_null_space"] = rows(e.null_space);
+    report["bias_currents"] = vector_values(e.bias);
+    report["Ki"] = matrix_rows(e.Ki_independent);
+    report["Ki_circuits"] = matrix_rows(e.Ki);
+    report["Kx"] = matrix_rows(e.Kx);
+    report["L"] = matrix_rows(e.L);
+    report["L_eigenvalues"] = vector_values(e.inductance_eigenvalues);
+    report["L_null_space"] = matrix_rows(e.null_space);
     if (e.ring_applicable)
-        report["decoupling_ring"] = {{"windings", vector_json(e.ring_windings)},
+        report["decoupling_ring"] = {{"windings", vector_values(e.ring_windings)},
                                      {"l_p", e.ring_inductance},
-                                     {"L_with_ring", rows(e.L_with_ring)},
+                                     {"L_with_ring", matrix_rows(e.L_with_ring)},
                                      {"diagonal", e.ring_decouples}};
-    report["R_circuits"] = rows(e.R);
-    report["back_emf"] = rows(e.E);
+    report["R_circuits"] = matrix_rows(e.R);
+    report["back_emf"] = matrix_rows(e.E);
     report["amplifier"] = {{"G_V", rational_json(el.amplifier.voltage_gain)},
                            {"G_I", rational_json(el.amplifier.current_gain)},
                            {"R0", d.sense_resistance}};

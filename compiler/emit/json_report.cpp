@@ -4,6 +4,7 @@
 #include "emit/bias_report.hpp"
 #include "emit/canonical_printer.hpp"
 #include "emit/dynamics_emitter.hpp"
+#include "emit/json_values.hpp"
 #include "emit/power_optimal_json.hpp"
 
 namespace ambc::emit {
@@ -11,16 +12,6 @@ namespace ambc::emit {
 namespace {
 
 using json = nlohmann::ordered_json;
-
-json rows(const Eigen::MatrixXd& m) {
-    json out = json::array();
-    for (Eigen::Index r = 0; r < m.rows(); ++r) {
-        json row = json::array();
-        for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
-        out.push_back(row);
-    }
-    return out;
-}
 
 }  // namespace
 
@@ -79,14 +70,14 @@ json json_report(const model::MagneticModel& model, const solve::NominalModel& n
     report["failed"] = failed;
     report["K_basis"] = model.coils.description;
 
-    report["V"] = rows(nominal.V);
-    report["K"] = rows(nominal.K);
+    report["V"] = matrix_rows(nominal.V);
+    report["K"] = matrix_rows(nominal.K);
     json x = json::object();
     json dx = json::object();
     for (std::size_t j = 0; j < a.dofs.size(); ++j) {
-        x[a.dofs[j].name] = rows(nominal.X[j]);
+        x[a.dofs[j].name] = matrix_rows(nominal.X[j]);
         json per = json::object();
-        for (std::size_t k = 0; k < a.dofs.size(); ++k) per[a.dofs[k].name] = rows(nominal.dX[j][k]);
+        for (std::size_t k = 0; k < a.dofs.size(); ++k) per[a.dofs[k].name] = matrix_rows(nominal.dX[j][k]);
         dx[a.dofs[j].name] = per;
     }
     report["X"] = x;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "emit/json_values.hpp"
 #include "solve/direct_minimisation.hpp"
 #include "solve/power_optimal_inverse.hpp"
 
@@ -13,12 +14,6 @@ namespace {
 using json = nlohmann::ordered_json;
 
 json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
-
-json vector_json(const Eigen::VectorXd& v) {
-    json out = json::array();
-    for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v(i));
-    return out;
-}
 
 }  // namespace
 
@@ -32,7 +27,7 @@ json power_optimal_json(const model::MagneticModel& model, const solve::PowerOpt
         case ir::BiasScheme::nnss: out["bias_scheme"] = "NNSS"; break;
         case ir::BiasScheme::linearization: out["bias_scheme"] = "linearization"; break;
     }
-    out["bias"] = vector_json(solution.problem.bias);
+    out["bias"] = vector_values(solution.problem.bias);
     out["weights"] = spec.weights.empty() ? json("identity") : json("spec");
     out["force_max"] = solution.table.force_max;
     out["table"] = {{"layout", solution.table.dof_count == 2 ? "polar" : "line"},
