@@ -94,9 +94,11 @@ TEST(FluxLimitedTable, DeliversMoreThanTheBiasLinearizationAndClampsAtCapacity) 
     EXPECT_NEAR(t.min_capacity, 679.17, 0.01);
     EXPECT_NEAR(t.max_capacity, 735.13, 0.01);
     // And where eq 28 reaches B_sat, the flux-limited currents cost less.
-    for (const auto& sat : solution.saturation)
-        if (sat.flux_limited_cost_at_linearization_reach && sat.linearization_cost_at_its_reach)
+    for (const auto& sat : solution.saturation) {
+        if (sat.flux_limited_cost_at_linearization_reach && sat.linearization_cost_at_its_reach) {
             EXPECT_LT(*sat.flux_limited_cost_at_linearization_reach, *sat.linearization_cost_at_its_reach) << sat.angle;
+        }
+    }
     // Three times the capacity: the capacity, direction kept.
     const VectorXd u = unit(0.7);
     double capacity = 0;
