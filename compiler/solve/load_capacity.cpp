@@ -1,7 +1,10 @@
 #include "solve/load_capacity.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <vector>
 
 #include "solve/bias_linearization.hpp"
 #include "solve/nominal.hpp"
@@ -70,6 +73,33 @@ double peak_at(const Terms& t, double zeta, Index* argmax = nullptr) {
     return worst;
 }
 
+// The peak at zeta, or nothing once a term reaches bound. Only a strictly
+// smaller peak replaces the best so far, and a maximum does not depend on the
+// order of its terms, so a scan that stops early keeps exactly the minimum
+// (and its zeta) of the exhaustive one: that scan of O(n²) candidates × n
+// terms was a sixth of `ambc compile specs/radial8.yaml`.
+std::optional<double> peak_below(const Terms& t, double zeta, double bound, const std::vector<Index>& order) {
+    double worst = -1;
+    for (const Index i : order) {
+        const double v = t.bias(i) * zeta + t.control(i) / zeta;
+        if (v >= bound) return std::nullopt;
+        if (v > worst) worst = v;
+    }
+    return worst;
+}
+
+// Terms by decreasing size at zeta = 1 (ties by index): the large ones, which
+// end a losing candidate's scan soonest, first.
+std::vector<Index> largest_first(const Terms& t) {
+    std::vector<Index> order(static_cast<std::size_t>(t.bias.size()));
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<Index>(i);
+    std::sort(order.begin(), order.end(), [&](Index a, Index b) {
+        const double sa = t.bias(a) + t.control(a), sb = t.bias(b) + t.control(b);
+        return sa > sb || (!(sa < sb) && a < b);
+    });
+    return order;
+}
+
 }  // namespace
 
 StatorFluxMap stator_flux_map(const ir::Actuator& actuator, bool with_back_iron, bool with_journal) {
@@ -116,10 +146,11 @@ Capacity worst_direction_capacity(const Eigen::MatrixXd& Vs, const Eigen::Matrix
         }
     Capacity c;
     c.peak_per_unit_force = std::numeric_limits<double>::infinity();
+    const std::vector<Index> order = largest_first(t);
     for (double zeta : candidates) {
-        const double peak = peak_at(t, zeta);
-        if (peak < c.peak_per_unit_force) {
-            c.peak_per_unit_force = peak;
+        const auto peak = peak_below(t, zeta, c.peak_per_unit_force, order);
+        if (peak && *peak < c.peak_per_unit_force) {
+            c.peak_per_unit_force = *peak;
             c.zeta = zeta;
         }
     }
