@@ -159,16 +159,32 @@ LinearizationSystem::LinearizationSystem(const LinearizationProgram& program, st
     for (const auto& [row, c] : program.residual_constants) residual_constant_(row) += c;
 }
 
+// The terms come sorted by row (and column), so each entry's terms are
+// consecutive: summing a run in a register adds the same numbers in the same
+// order as adding them into r or J one by one (bit-identical, fp-contract is
+// off), without a store and reload per term, which the compiler cannot drop
+// because W and r might alias. These two loops are most of the CPU of
+// `ambc compile` (perf: the capacity maximisation of every fault case).
 void LinearizationSystem::residual(const Eigen::MatrixXd& W, Eigen::VectorXd& r) const {
     r = residual_constant_;
     const double* w = W.data();  // column-major = vec(W)
-    for (const auto& t : residual_terms_) r(t.row) += t.coefficient * w[t.a] * w[t.b];
+    for (auto t = residual_terms_.begin(); t != residual_terms_.end();) {
+        const int row = t->row;
+        double sum = r(row);
+        for (; t != residual_terms_.end() && t->row == row; ++t) sum += t->coefficient * w[t->a] * w[t->b];
+        r(row) = sum;
+    }
 }
 
 void LinearizationSystem::jacobian(const Eigen::MatrixXd& W, Eigen::MatrixXd& J) const {
     J.setZero(equations_, coils_ * columns_);
     const double* w = W.data();
-    for (const auto& t : jacobian_terms_) J(t.row, t.column) += t.coefficient * w[t.a];
+    for (auto t = jacobian_terms_.begin(); t != jacobian_terms_.end();) {
+        const int row = t->row, column = t->column;
+        double sum = 0.0;
+        for (; t != jacobian_terms_.end() && t->row == row && t->column == column; ++t) sum += t->coefficient * w[t->a];
+        J(row, column) = sum;
+    }
 }
 
 LinearizationSystem linearization_system(const std::vector<Eigen::MatrixXd>& X) {
