@@ -77,9 +77,10 @@ target_compile_options(ambc_compiler PUBLIC -Wall -Wextra -ffp-contract=off)
 # GCC 12 reports -Wrestrict on ordinary `"literal" + std::string` (GCC bug 105329)
 # and, at -O3, -Wstringop-overflow or -Warray-bounds on the same inlined
 # char_traits::copy with a size no string can have: eight false warnings in
-# every clean build. Real out-of-bounds access is the sanitizer pass's job.
+# every clean build. Real out-of-bounds access is the sanitizer pass's job, and
+# those two stay on (PRIVATE) where tests compile the generated headers.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  target_compile_options(ambc_compiler PUBLIC -Wno-restrict -Wno-stringop-overflow -Wno-array-bounds)
+  target_compile_options(ambc_compiler PUBLIC -Wno-restrict PRIVATE -Wno-stringop-overflow -Wno-array-bounds)
 endif()
 
 # libFuzzer's coverage feedback (fuzz/) needs only the code it fuzzes, the spec

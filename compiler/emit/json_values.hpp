@@ -1,6 +1,6 @@
 #pragma once
 // Matrices and vectors as the JSON report writes them (docs/report.md): a
-// matrix as an array of rows, a vector as a flat array, in SI units.
+// matrix as an array of rows, a vector as a flat array.
 
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>

@@ -163,8 +163,8 @@ LinearizationSystem::LinearizationSystem(const LinearizationProgram& program, st
 // consecutive: summing a run in a register adds the same numbers in the same
 // order as adding them into r or J one by one (bit-identical, fp-contract is
 // off), without a store and reload per term, which the compiler cannot drop
-// because W and r might alias. These two loops are most of the CPU of
-// `ambc compile` (perf: the capacity maximisation of every fault case).
+// because W and r might alias. These two loops are the largest share of the
+// CPU of `ambc compile` (perf: the capacity maximisation of every fault case).
 void LinearizationSystem::residual(const Eigen::MatrixXd& W, Eigen::VectorXd& r) const {
     r = residual_constant_;
     const double* w = W.data();  // column-major = vec(W)

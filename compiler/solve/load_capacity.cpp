@@ -89,13 +89,20 @@ std::optional<double> peak_below(const Terms& t, double zeta, double bound, cons
 }
 
 // Terms by decreasing size at zeta = 1 (ties by index): the large ones, which
-// end a losing candidate's scan soonest, first.
+// end a losing candidate's scan soonest, first. The order only speeds the scan
+// up; a NaN size goes last so that the comparison stays a strict weak order.
 std::vector<Index> largest_first(const Terms& t) {
     std::vector<Index> order(static_cast<std::size_t>(t.bias.size()));
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<Index>(i);
+    std::vector<double> size(order.size());
+    for (std::size_t i = 0; i < order.size(); ++i) {
+        const auto k = static_cast<Index>(i);
+        order[i] = k;
+        size[i] = t.bias(k) + t.control(k);
+        if (std::isnan(size[i])) size[i] = -std::numeric_limits<double>::infinity();
+    }
     std::sort(order.begin(), order.end(), [&](Index a, Index b) {
-        const double sa = t.bias(a) + t.control(a), sb = t.bias(b) + t.control(b);
-        return sa > sb || (!(sa < sb) && a < b);
+        const double sa = size[static_cast<std::size_t>(a)], sb = size[static_cast<std::size_t>(b)];
+        return sa > sb || (sa == sb && a < b);
     });
     return order;
 }
