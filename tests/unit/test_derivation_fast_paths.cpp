@@ -18,7 +18,10 @@ namespace {
 using GiNaC::ex;
 
 ambc::ir::Actuator spec(const std::string& name) {
-    return ambc::spec::read_spec_file(std::string(AMBC_SOURCE_DIR) + "/specs/" + name + ".yaml");
+    // Appended, not `string + "literal"`: GCC 12 at -O3 gives a false -Warray-bounds on that (CMakeLists.txt).
+    std::string path = AMBC_SOURCE_DIR;
+    path.append("/specs/").append(name).append(".yaml");
+    return ambc::spec::read_spec_file(path);
 }
 
 // Scaling every pole's turns by one common factor scales every loop-law row
