@@ -9,6 +9,7 @@
 
 #include "ambc_version.hpp"
 #include "emit/canonical_printer.hpp"
+#include "emit/circuit_terms_text.hpp"
 #include "emit/cxx_codegen.hpp"
 #include "emit/cxx_literals.hpp"
 #include "emit/output_plan.hpp"
@@ -143,6 +144,13 @@ GeneratedFile emit_header(const model::MagneticModel& model, const solve::Nomina
     context.set("dof_count", std::to_string(p));
     context.set("poles", pole_lines(model, nominal));
     context.set("circuits", circuits_text(model));
+    data circuit_terms{data::type::list};
+    for (const auto& line : circuit_terms_lines(a)) {
+        data d;
+        d.set("line", line);
+        circuit_terms.push_back(d);
+    }
+    context.set("circuit_terms", circuit_terms);
     context.set("coil_basis", model.coils.description);
     context.set("coil_lines", coil_lines(model));
 

@@ -63,6 +63,25 @@ json json_report(const model::MagneticModel& model, const solve::NominalModel& n
         circuits.push_back(c);
     }
     report["circuits"] = circuits;
+    // Only when the spec goes beyond the ideal circuit (model/pole_path.hpp).
+    const auto doubles = [](const std::vector<GiNaC::ex>& values) {
+        json list = json::array();
+        for (const auto& v : values) list.push_back(solve::to_double(v));
+        return list;
+    };
+    if (a.iron.permeability || a.fringing || a.leakage) {
+        json terms = json::object();
+        if (a.iron.permeability)
+            terms["iron"] = {{"permeability", solve::to_double(*a.iron.permeability)},
+                             {"path_lengths", doubles(a.iron.path_lengths)},
+                             {"path_areas", doubles(a.iron.path_areas)}};
+        if (a.fringing)
+            terms["fringing"] = {{"factor", solve::to_double(a.fringing->factor)},
+                                 {"widths", doubles(a.fringing->widths)},
+                                 {"lengths", doubles(a.fringing->lengths)}};
+        if (a.leakage) terms["leakage"] = {{"permeance", solve::to_double(a.leakage->permeance)}};
+        report["circuit_terms"] = terms;
+    }
 
     json sets = json::array();
     for (const auto& set : a.coils.sets) {

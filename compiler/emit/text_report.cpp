@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "emit/circuit_terms_text.hpp"
+
 #include <algorithm>
 
 #include "emit/canonical_printer.hpp"
@@ -32,6 +34,10 @@ std::string text_report(const model::MagneticModel& model, const solve::NominalM
         const auto& pole = a.poles[j];
         s += fmt::format("  {:>2}  area {:<10g} turns {:<6g} gap {}\n", pole.number, solve::to_double(pole.area),
                          solve::to_double(pole.turns), canonical_text(pole.gap));
+    }
+    if (a.iron.permeability || a.fringing || a.leakage) {
+        s += "\n";
+        for (const auto& line : circuit_terms_lines(a)) s += line + "\n";
     }
     s += "\nCoils (poles wound in series on one amplifier; - in reverse):\n";
     for (std::size_t c = 0; c < a.coils.sets.size(); ++c) {

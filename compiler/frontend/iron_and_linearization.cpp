@@ -106,6 +106,7 @@ void SpecReader::read_iron(const Field& field) {
     for (const char* which : {"back_iron", "journal"})
         if (const Field* f = fields.find(which))
             if (auto spec = read_iron_path_spec(*f)) iron_paths_.push_back(std::move(*spec));
+    read_iron_permeability(fields);
 }
 
 // The bias linearization works with forces of order B_sat^2 A/(2 mu0) per

@@ -2,7 +2,8 @@
 // (reader_core.cpp: positions, fields, diagnostics, expressions, the one
 // integer reader) and one file per section of a spec (spec_reader.cpp: the
 // top level, name, dofs, parameters; poles.cpp; circuits_and_coils.cpp;
-// iron_and_linearization.cpp; inverse.cpp; electrical.cpp: amplifier,
+// iron_and_linearization.cpp; circuit_corrections.cpp: finite iron,
+// fringing, leakage; inverse.cpp; electrical.cpp: amplifier,
 // operating point, eddy currents, plant, sensor and controller).
 // Nothing outside compiler/frontend/ includes this: spec_reader.hpp is the
 // front end's interface.
@@ -58,7 +59,8 @@ bool has_symbols(const ex& e);
 inline const std::vector<std::string> top_level_keys = {"name",    "title",    "parameters", "dofs", "pole_defaults",
                                                         "poles",   "circuits", "coils",      "iron",
                                                         "amplifier", "operating_point", "eddy_currents", "plant",
-                                                        "linearization", "faults", "inverse", "sensor", "controller"};
+                                                        "linearization", "faults", "inverse", "sensor", "controller",
+                                                        "fringing", "leakage"};
 inline const std::vector<std::string> amplifier_keys = {"voltage_gain", "current_gain", "sense_resistance", "bus_voltage",
                                                         "sample_rate"};
 inline const std::vector<std::string> operating_point_keys = {"currents"};
@@ -76,7 +78,10 @@ inline const std::vector<std::string> ring_keys = {"count", "first_angle", "gap"
 inline const std::vector<std::string> dof_keys = {"name", "nominal", "kind"};
 inline const std::vector<std::string> circuit_keys = {"poles", "back_iron", "journal"};
 inline const std::vector<std::string> coils_keys = {"sets", "failed", "null_space", "resistance"};
-inline const std::vector<std::string> iron_keys = {"saturation", "back_iron", "journal"};
+inline const std::vector<std::string> iron_keys = {"saturation", "back_iron", "journal", "permeability", "path_length",
+                                                   "path_area"};
+inline const std::vector<std::string> fringing_keys = {"factor", "width", "length"};
+inline const std::vector<std::string> leakage_keys = {"permeance"};
 inline const std::vector<std::string> iron_path_keys = {"area", "length"};
 inline const std::vector<std::string> inverse_keys = {"kind",         "bias",         "weights",
                                                       "force_max",    "angles",       "magnitudes",
@@ -265,6 +270,12 @@ private:
                                                        const std::string& unit);
     std::optional<ir::IronPath> build_iron_path(const IronPathSpec& spec, const ir::Circuit& circuit, bool lists_allowed);
     void read_linearization(const Field* field, const Field* faults, const SourceLocation& root_where);
+
+    // ---- circuit_corrections.cpp: finite iron, fringing, leakage (issue 16)
+    std::optional<std::vector<ex>> read_per_pole(const Field& field, const std::string& owner, const std::string& unit);
+    void read_iron_permeability(const Fields& fields);
+    void read_fringing(const Field& field);
+    void read_leakage(const Field& field);
 
     // ---- inverse.cpp: the power-optimal look-up table (docs/spec.md) ------
     void read_inverse(const Field& field);

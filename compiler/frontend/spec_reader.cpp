@@ -64,6 +64,8 @@ void SpecReader::read_spec(const YAML::Node& root) {
 
     const Field* iron = top.find("iron");
     if (iron) read_iron(*iron);  // before circuits: they inherit its back_iron and journal
+    if (const Field* f = top.find("fringing")) read_fringing(*f);
+    if (const Field* f = top.find("leakage")) read_leakage(*f);
     read_circuits(top.find("circuits"), top.find("poles"));
     read_coils(top.find("coils"));
     read_linearization(top.find("linearization"), top.find("faults"), root_where);

@@ -100,6 +100,32 @@ struct Coils {
 
 struct Iron {
     std::optional<GiNaC::ex> saturation;  // B_sat in tesla, > 0
+    // Relative permeability of the stator and rotor iron (linear). Absent:
+    // ideal iron (mu_r -> infinity), the papers' circuit, and no path below.
+    std::optional<GiNaC::ex> permeability;
+    // With a permeability, one entry per pole: the iron that pole's flux
+    // crosses in series with its gap (its leg and its share of back iron and
+    // journal), as a length [m] and a cross-section [m^2] (the pole area
+    // unless the spec gives one). See model/pole_path.hpp.
+    std::vector<GiNaC::ex> path_lengths;
+    std::vector<GiNaC::ex> path_areas;
+    SourceLocation where;
+};
+
+// Fringing: the gap's flux spreads beyond the pole face, so the face acts
+// as if widened by `factor` gaps in each direction (model/pole_path.hpp).
+struct Fringing {
+    GiNaC::ex factor;               // dimensionless, >= 0; 0 is no fringing
+    std::vector<GiNaC::ex> widths;   // m, per pole: the face's tangential width
+    std::vector<GiNaC::ex> lengths;  // m, per pole: the face's axial length
+    SourceLocation where;
+};
+
+// Slot leakage: a permeance [H = Wb/A] between each two neighbouring poles
+// of a circuit, driven by the difference of their coils' mmf; its flux
+// links the coils and loads the legs but never crosses a gap.
+struct Leakage {
+    GiNaC::ex permeance;
     SourceLocation where;
 };
 
@@ -114,6 +140,8 @@ struct Actuator {
     std::vector<Circuit> circuits;
     Coils coils;
     Iron iron;
+    std::optional<Fringing> fringing;
+    std::optional<Leakage> leakage;
     std::optional<Electrical> electrical;  // amplifier, operating point, eddy currents, plant
     // Present when the spec has iron.saturation or a `linearization`/`faults` key.
     std::optional<Linearization> linearization;

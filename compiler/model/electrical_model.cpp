@@ -1,5 +1,7 @@
 #include "model/electrical_model.hpp"
 
+#include "model/pole_path.hpp"
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -37,10 +39,23 @@ ElectricalModel derive_electrical(const MagneticModel& model) {
         for (unsigned k = 0; k < n; ++k)
             if (!model.V(j, k).is_zero()) flux[j] += model.V(j, k) * pole_current[k];
 
+    // Flux through each pole's coil: its gap's, plus the slot leakage it
+    // sends to its neighbours, P_L (N_j I_j - N_n I_n) to each (ir::Leakage).
+    std::vector<ex> coil_flux(n);
+    for (unsigned j = 0; j < n; ++j) coil_flux[j] = a.poles[j].area * flux[j];
+    if (a.leakage && !a.leakage->permeance.is_zero())
+        for (const auto& circuit : a.circuits)
+            for (const auto& [i, k] : neighbouring_poles(circuit)) {
+                const auto ui = static_cast<unsigned>(i), uk = static_cast<unsigned>(k);
+                const ex leak = a.leakage->permeance *
+                                (a.poles[ui].turns * pole_current[ui] - a.poles[uk].turns * pole_current[uk]);
+                coil_flux[ui] += leak;
+                coil_flux[uk] -= leak;
+            }
     e.linkage.assign(ms, 0);
     for (unsigned c = 0; c < ms; ++c)
         for (unsigned j = 0; j < n; ++j)
-            if (!e.C(j, c).is_zero()) e.linkage[c] += e.C(j, c) * a.poles[j].turns * a.poles[j].area * flux[j];
+            if (!e.C(j, c).is_zero()) e.linkage[c] += e.C(j, c) * a.poles[j].turns * coil_flux[j];
     // The same force law as the magnetic model (eq 13), in circuit currents.
     for (std::size_t k = 0; k < p; ++k) {
         ex f = 0;

@@ -2,6 +2,7 @@
 
 #include "ir/physical_constants.hpp"
 #include "model/evaluated_product.hpp"
+#include "model/pole_path.hpp"
 
 #include <algorithm>
 #include <string>
@@ -113,17 +114,26 @@ MagneticModel derive(const ir::Actuator& actuator) {
     for (std::size_t k = 0; k < m; ++k)
         model.currents.emplace_back("ambc_current_" + std::to_string(k + 1));
 
+    // D_jj = A_j^2 rho_j/(2 mu0), the energy of pole j's path per B_j^2 (its
+    // flux B_j A_j through mu0 rho_j, model/pole_path.hpp); only the gap
+    // depends on q, so (D_k)_jj = A_j^2 d(rho_gap,j)/dq_k/(2 mu0). Ideal: g_j A_j/(2 mu0).
+    const bool ideal = ideal_pole_paths(a);
     model.gap_gradient.assign(p, std::vector<ex>(n));
     model.energy_diagonal_gradient.assign(p, std::vector<ex>(n));
     for (std::size_t j = 0; j < n; ++j) {
         const auto& pole = a.poles[j];
         const ex area_over_two_mu0 = pole.area * inverse_two_mu0();  // A_j/(2 mu0)
+        const ex area_squared_over_two_mu0 = pole.area * area_over_two_mu0;
+        const ex gap_part = ideal ? ex(0) : gap_reluctance(a, j, pole.gap);
         model.gaps.push_back(pole.gap);
-        model.energy_diagonal.push_back(pole.gap * area_over_two_mu0);
+        model.energy_diagonal.push_back(ideal ? pole.gap * area_over_two_mu0
+                                              : area_squared_over_two_mu0 * (gap_part + iron_reluctance(a, j)));
         for (std::size_t k = 0; k < p; ++k) {
-            const ex dg = derivative(pole.gap, GiNaC::ex_to<GiNaC::symbol>(model.position[k]));
+            const auto& qk = GiNaC::ex_to<GiNaC::symbol>(model.position[k]);
+            const ex dg = derivative(pole.gap, qk);
             model.gap_gradient[k][j] = dg;
-            model.energy_diagonal_gradient[k][j] = dg * area_over_two_mu0;
+            model.energy_diagonal_gradient[k][j] =
+                ideal ? dg * area_over_two_mu0 : area_squared_over_two_mu0 * derivative(gap_part, qk);
         }
     }
 
@@ -147,11 +157,18 @@ MagneticModel derive(const ir::Actuator& actuator) {
     }
 
     // Closed-form V(q) and B(Î, q), circuit by circuit (see the header). Each
-    // 1/g_j, mu0/g_j, P_k N_k/S and -u is built once and shared.
-    std::vector<ex> inverse_gap, permeance;  // 1/g_j, P_j/mu0 = A_j/g_j
-    for (const auto& pole : a.poles) {
-        inverse_gap.push_back(GiNaC::pow(pole.gap, -1));
-        permeance.push_back(pole.area * inverse_gap.back());
+    // P_j, mu0 P_j/A_j, P_k N_k/S and -u is built once and shared.
+    std::vector<ex> flux_scale, permeance;  // mu0 P_j/A_j (B_j per unit mmf drop), P_j/mu0 (ideal: mu0/g_j, A_j/g_j)
+    for (std::size_t j = 0; j < n; ++j) {
+        const auto& pole = a.poles[j];
+        if (ideal) {
+            const ex inverse_gap = GiNaC::pow(pole.gap, -1);
+            permeance.push_back(pole.area * inverse_gap);
+            flux_scale.push_back(mu0() * inverse_gap);
+        } else {
+            permeance.push_back(pole_permeance(a, j, pole.gap));
+            flux_scale.push_back(mu0() * permeance.back() / pole.area);
+        }
     }
     model.V = GiNaC::matrix(static_cast<unsigned>(n), static_cast<unsigned>(n));
     model.flux.assign(n, 0);
@@ -172,7 +189,7 @@ MagneticModel derive(const ir::Actuator& actuator) {
         for (int j : circuit.poles) {
             const auto& pole = a.poles[static_cast<std::size_t>(j)];
             const auto uj = static_cast<unsigned>(j);
-            const ex scale = mu0() * inverse_gap[uj];
+            const ex& scale = flux_scale[uj];
             std::vector<SumTerm> mmf;  // N_j I_j - u: numeric turns scale the current's pairs
             if (GiNaC::is_exactly_a<GiNaC::numeric>(pole.turns)) {
                 for (const auto& t : pole_current_terms[uj])

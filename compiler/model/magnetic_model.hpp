@@ -6,9 +6,11 @@
 // = -Î'K'V'D_jVKÎ = Î'X_jÎ (eq 13, 16).
 //
 // V is never found by inverting R. All poles of one circuit share one stator
-// node and one rotor node (iron reluctance neglected), so with permeances
-// P_k = μ0 A_k/g_k the node potential is u = Σ P_k N_k I_k / Σ P_k and
-// B_j = μ0 (N_j I_j − u)/g_j: V(q) in closed form, O(n²) entries, each O(n).
+// node and one rotor node (the ideal circuit; iron, when the spec gives its
+// permeability, lumped in series with each gap), so with permeances
+// P_k = μ0 A_k/g_k (in general μ0/ρ_k, model/pole_path.hpp) the node potential
+// is u = Σ P_k N_k I_k / Σ P_k and B_j = P_j (N_j I_j − u)/A_j: V(q) in
+// closed form, O(n²) entries, each O(n).
 // That is what lets 32 poles derive in milliseconds where GiNaC's general
 // inverse of R needs 30 s for 8.
 //

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "ir/physical_constants.hpp"
+#include "model/pole_path.hpp"
 
 namespace ambc::model {
 
@@ -81,12 +82,23 @@ StagedModel stage(const MagneticModel& model) {
     const std::size_t n = model.pole_count, m = model.current_count, p = model.dof_count;
     const std::string prefix = "ambc_stage_";
 
-    std::vector<ex> current(n), inverse_gap(n);
+    // Per pole, its permeance P_j and B_j per unit mmf drop mu0 P_j/A_j
+    // (model/pole_path.hpp); for the ideal circuit both come from one
+    // division, r_j = 1/g_j: P_j = A_j r_j, mu0 r_j.
+    const bool ideal = ideal_pole_paths(a);
+    std::vector<ex> current(n), permeance(n), flux_scale(n);
     for (std::size_t j = 0; j < n; ++j) {
         const std::string pole = std::to_string(j + 1);
         current[j] = program.name(prefix + "I" + pole, model.pole_currents[j]);
         const ex gap = program.name(prefix + "g" + pole, model.gaps[j]);
-        inverse_gap[j] = program.name(prefix + "r" + pole, GiNaC::pow(gap, -1));
+        if (ideal) {
+            const ex inverse_gap = program.name(prefix + "r" + pole, GiNaC::pow(gap, -1));
+            permeance[j] = a.poles[j].area * inverse_gap;
+            flux_scale[j] = mu0() * inverse_gap;
+        } else {
+            permeance[j] = program.name(prefix + "P" + pole, pole_permeance(a, j, gap));
+            flux_scale[j] = mu0() * permeance[j] / a.poles[j].area;
+        }
     }
     staged.pole_currents = current;
 
@@ -96,8 +108,8 @@ StagedModel stage(const MagneticModel& model) {
         GiNaC::exvector permeances, weighted_mmfs;
         for (int k : a.circuits[c].poles) {
             const auto uk = static_cast<std::size_t>(k);
-            permeances.push_back(a.poles[uk].area * inverse_gap[uk]);
-            weighted_mmfs.push_back(a.poles[uk].area * a.poles[uk].turns * current[uk] * inverse_gap[uk]);
+            permeances.push_back(permeance[uk]);
+            weighted_mmfs.push_back(permeance[uk] * a.poles[uk].turns * current[uk]);
         }
         const ex sum = program.name(prefix + "S" + circuit, GiNaC::dynallocate<GiNaC::add>(permeances));
         const ex inverse_sum = program.name(prefix + "invS" + circuit, GiNaC::pow(sum, -1));
@@ -106,7 +118,7 @@ StagedModel stage(const MagneticModel& model) {
         for (int j : a.circuits[c].poles) {
             const auto uj = static_cast<std::size_t>(j);
             staged.flux[uj] = program.name(prefix + "B" + std::to_string(uj + 1),
-                                           mu0() * inverse_gap[uj] * (a.poles[uj].turns * current[uj] - node_potential));
+                                           flux_scale[uj] * (a.poles[uj].turns * current[uj] - node_potential));
         }
     }
 

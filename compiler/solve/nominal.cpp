@@ -8,6 +8,7 @@
 
 #include "ir/constant_value.hpp"
 #include "ir/physical_constants.hpp"
+#include "model/pole_path.hpp"
 
 namespace ambc::solve {
 
@@ -116,43 +117,90 @@ NominalModel evaluate_nominal(const model::MagneticModel& model) {
     }
     nominal.K = value(model.coils.K);
 
-    // B_j = mu0/g_j (N_j I_j - u), u = sum P_k N_k I_k / S, P_k = A_k/g_k, S = sum P_k
-    // (see model/magnetic_model.hpp), and its derivative along dq_k.
+    // B_j = mu0 P_j/A_j (N_j I_j - u), u = sum P_k N_k I_k / S, S = sum P_k
+    // (see model/magnetic_model.hpp), and its derivative along dq_k. Each
+    // pole's path enters as its permeance P_k, its derivative along q, and
+    // "unit" = A_j/P_j, the divisor of mu0 in B_j (model/pole_path.hpp); the
+    // ideal circuit's P_k = A_k/g_k and unit g_j are computed as before.
     const Eigen::VectorXd& g = nominal.gaps;
+    const bool ideal = model::ideal_pole_paths(actuator);
+    Eigen::VectorXd permeance(n), unit(n);
+    std::vector<Eigen::VectorXd> dpermeance(p, Eigen::VectorXd(n)), dinverse_unit(p, Eigen::VectorXd(n));
+    // d rho_gap/dg and d2 rho_gap/dg2 per pole (only for a non-ideal path)
+    Eigen::VectorXd rho1 = Eigen::VectorXd::Zero(n), rho2 = Eigen::VectorXd::Zero(n);
+    if (ideal) {
+        for (Eigen::Index k = 0; k < n; ++k) {
+            permeance(k) = area(k) / g(k);
+            unit(k) = g(k);
+            for (std::size_t l = 0; l < p; ++l) {
+                dpermeance[l](k) = -(area(k) * dg[l](k) / (g(k) * g(k)));
+                dinverse_unit[l](k) = -dg[l](k) / (g(k) * g(k));
+            }
+        }
+    } else {
+        const GiNaC::realsymbol gap("g");
+        for (Eigen::Index k = 0; k < n; ++k) {
+            const auto uk = static_cast<std::size_t>(k);
+            const ex P = model::pole_permeance(actuator, uk, gap);
+            const ex rho = model::gap_reluctance(actuator, uk, gap);
+            const GiNaC::exmap at_gap{{gap, model.gaps[uk].subs(at, GiNaC::subs_options::no_pattern)}};  // exact
+            const auto at = [&](const ex& e) { return solve::to_double(e.subs(at_gap)); };
+            permeance(k) = at(P);
+            const double dP = at(P.diff(gap));
+            rho1(k) = at(rho.diff(gap));
+            rho2(k) = at(rho.diff(gap, 2));
+            unit(k) = area(k) / permeance(k);
+            for (std::size_t l = 0; l < p; ++l) {
+                dpermeance[l](k) = dP * dg[l](k);
+                dinverse_unit[l](k) = dpermeance[l](k) / area(k);
+            }
+        }
+    }
     nominal.V = Eigen::MatrixXd::Zero(n, n);
     std::vector<Eigen::MatrixXd> dV(p, Eigen::MatrixXd::Zero(n, n));
     for (const auto& circuit : actuator.circuits) {
         double s = 0;
         std::vector<double> ds(p, 0.0);
         for (int k : circuit.poles) {
-            s += area(k) / g(k);
-            for (std::size_t l = 0; l < p; ++l) ds[l] -= area(k) * dg[l](k) / (g(k) * g(k));
+            s += permeance(k);
+            for (std::size_t l = 0; l < p; ++l) ds[l] += dpermeance[l](k);
         }
         for (int j : circuit.poles) {
             for (int k : circuit.poles) {
-                const double pk = area(k) / g(k);
+                const double pk = permeance(k);
                 const double share = pk * turns(k) / s;
                 const double own = (j == k ? turns(j) : 0.0) - share;
-                nominal.V(j, k) = mu0 / g(j) * own;
+                nominal.V(j, k) = mu0 / unit(j) * own;
                 for (std::size_t l = 0; l < p; ++l) {
-                    const double dpk = -area(k) * dg[l](k) / (g(k) * g(k));
+                    const double dpk = dpermeance[l](k);
                     const double dshare = turns(k) * (dpk * s - pk * ds[l]) / (s * s);
-                    dV[l](j, k) = mu0 * (-dg[l](j) / (g(j) * g(j)) * own - dshare / g(j));
+                    dV[l](j, k) = mu0 * (dinverse_unit[l](j) * own - dshare / unit(j));
                 }
             }
         }
     }
 
+    // (D_k)_jj: A_j/(2 mu0) dg_j/dq_k, or A_j^2/(2 mu0) d(rho_gap,j)/dq_k (model/magnetic_model.cpp)
+    const Eigen::ArrayXd area_squared = area.array() * area.array();
+    const auto energy_diagonal_gradient = [&](const Eigen::VectorXd& dgk) -> Eigen::VectorXd {
+        if (ideal) return (dgk.array() * area.array() / (2 * mu0)).matrix();
+        return (area_squared * rho1.array() * dgk.array() / (2 * mu0)).matrix();
+    };
     const Eigen::MatrixXd vk = nominal.V * nominal.K;
-    for (std::size_t j = 0; j < p; ++j)
-        nominal.energy_gradient.push_back((dg[j].array() * area.array() / (2 * mu0)).matrix());  // D_j (eq 13)
+    for (std::size_t j = 0; j < p; ++j) nominal.energy_gradient.push_back(energy_diagonal_gradient(dg[j]));  // D_j (eq 13)
     nominal.X = nominal.force_matrices(nominal.K);
     for (auto& x : nominal.X) clear_roundoff(x);
     for (std::size_t j = 0; j < p; ++j) {
         const Eigen::VectorXd& d = nominal.energy_gradient[j];
         std::vector<Eigen::MatrixXd> derivatives;
         for (std::size_t k = 0; k < p; ++k) {
-            const Eigen::VectorXd dd = (ddg[j][k].array() * area.array() / (2 * mu0)).matrix();
+            Eigen::VectorXd dd;
+            if (ideal)
+                dd = (ddg[j][k].array() * area.array() / (2 * mu0)).matrix();
+            else
+                dd = (area_squared * (rho2.array() * dg[j].array() * dg[k].array() + rho1.array() * ddg[j][k].array()) /
+                      (2 * mu0))
+                         .matrix();
             const Eigen::MatrixXd dvk = dV[k] * nominal.K;
             const Eigen::MatrixXd half = dvk.transpose() * d.asDiagonal() * vk;
             Eigen::MatrixXd dx = -(half + half.transpose() + vk.transpose() * dd.asDiagonal() * vk);

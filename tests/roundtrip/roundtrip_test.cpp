@@ -184,8 +184,21 @@ TYPED_TEST(RoundTrip, GapsFluxAndForceEqualTheSymbolicModel) {
 TYPED_TEST(RoundTrip, ForceIsTheEnergyGradient) {
     std::mt19937_64 rng(7);
     const auto amplitude = this->amplitudes();
-    std::vector<double> area;
-    for (const auto& pole : this->model().actuator.poles) area.push_back(ambc::solve::to_double(pole.area));
+    // Each pole's path energy per B^2, A^2 R_j(g)/(2 mu0) with R_j = g/A_eff(g)
+    // + l/(mu_r A_fe) (model/pole_path.hpp; the ideal g A/(2 mu0) of eq 11),
+    // written here from the spec's numbers.
+    const auto& actuator = this->model().actuator;
+    const auto d = [](const GiNaC::ex& e) { return ambc::solve::to_double(e); };
+    std::vector<double> area, widen_width, widen_length, iron;
+    for (std::size_t j = 0; j < actuator.poles.size(); ++j) {
+        area.push_back(d(actuator.poles[j].area));
+        const double k = actuator.fringing ? d(actuator.fringing->factor) : 0.0;
+        widen_width.push_back(actuator.fringing ? k / d(actuator.fringing->widths[j]) : 0.0);
+        widen_length.push_back(actuator.fringing ? k / d(actuator.fringing->lengths[j]) : 0.0);
+        iron.push_back(actuator.iron.permeability ? d(actuator.iron.path_lengths[j]) /
+                                                        (d(*actuator.iron.permeability) * d(actuator.iron.path_areas[j]))
+                                                  : 0.0);
+    }
     for (int s = 0; s < samples; ++s) {
         const auto i = this->random_currents(rng);
         const auto q = this->random_position(rng);
@@ -195,7 +208,11 @@ TYPED_TEST(RoundTrip, ForceIsTheEnergyGradient) {
         auto energy_at_constant_flux = [&](const auto& position) {
             const auto g = TypeParam::gaps(position);
             double e = 0;
-            for (std::size_t j = 0; j < TypeParam::n; ++j) e += g[j] * area[j] * b[j] * b[j] / (2 * mu0);  // eq 11
+            for (std::size_t j = 0; j < TypeParam::n; ++j) {
+                const double effective_area = area[j] * (1 + widen_width[j] * g[j]) * (1 + widen_length[j] * g[j]);
+                const double reluctance = g[j] / effective_area + iron[j];  // times mu0
+                e += area[j] * area[j] * reluctance * b[j] * b[j] / (2 * mu0);  // eq 11
+            }
             return e;
         };
         for (std::size_t k = 0; k < TypeParam::p; ++k) {

@@ -35,18 +35,34 @@ std::string compare(const MatrixXd& computed, const MatrixXd& reference, double 
 }
 
 // The magnetic circuit of eq 4 solved numerically at one (q, I_s): the
-// loop-law rows R_a φ_a − R_b φ_b = N_a I_a − N_b I_b and Σ φ = 0 per circuit.
+// loop-law rows R_a φ_a − R_b φ_b = N_a I_a − N_b I_b and Σ φ = 0 per circuit,
+// with each pole's path reluctance R_j = g/(μ0 A_eff(g)) + l/(μ0 μ_r A_fe)
+// and slot leakage written out here in doubles, apart from model/pole_path.
 class LoopLawModel {
 public:
     LoopLawModel(const model::MagneticModel& model, const model::ElectricalModel& electrical)
         : model_(model), C_(to_double(electrical.C, {})) {
         const auto n = static_cast<Index>(model.pole_count);
+        const auto& a = model.actuator;
         area_.resize(n);
         turns_.resize(n);
+        iron_.setZero(n);
+        widen_width_.setZero(n);
+        widen_length_.setZero(n);
         for (Index j = 0; j < n; ++j) {
-            area_(j) = to_double(model.actuator.poles[static_cast<std::size_t>(j)].area);
-            turns_(j) = to_double(model.actuator.poles[static_cast<std::size_t>(j)].turns);
+            const auto uj = static_cast<std::size_t>(j);
+            area_(j) = to_double(a.poles[uj].area);
+            turns_(j) = to_double(a.poles[uj].turns);
+            if (a.iron.permeability)
+                iron_(j) = to_double(a.iron.path_lengths[uj]) /
+                           (mu0_ * to_double(*a.iron.permeability) * to_double(a.iron.path_areas[uj]));
+            if (a.fringing) {
+                const double k = to_double(a.fringing->factor);
+                widen_width_(j) = k / to_double(a.fringing->widths[uj]);
+                widen_length_(j) = k / to_double(a.fringing->lengths[uj]);
+            }
         }
+        if (a.leakage) leakage_ = to_double(a.leakage->permeance);
     }
 
     struct State {
@@ -74,25 +90,54 @@ public:
             VectorXd rhs = VectorXd::Zero(size);
             for (Index t = 0; t + 1 < size; ++t) {
                 const int a = circuit.poles[static_cast<std::size_t>(t)], b = circuit.poles[static_cast<std::size_t>(t + 1)];
-                R(t, t) = g(a) / (mu0_ * area_(a));
-                R(t, t + 1) = -g(b) / (mu0_ * area_(b));
+                R(t, t) = reluctance(a, g(a));
+                R(t, t + 1) = -reluctance(b, g(b));
                 rhs(t) = turns_(a) * I(a) - turns_(b) * I(b);
             }
             R.row(size - 1).setOnes();
             const VectorXd local = R.partialPivLu().solve(rhs);
             for (Index t = 0; t < size; ++t) phi(circuit.poles[static_cast<std::size_t>(t)]) = local(t);
         }
-        const VectorXd B = phi.cwiseQuotient(area_);
+        // F = -Σ_j φ_j²/2 ∂R_j/∂q at constant flux: only the gap's part moves.
+        VectorXd half_squared_slope(n);
+        for (Index j = 0; j < n; ++j) half_squared_slope(j) = phi(j) * phi(j) / 2 * gap_reluctance_slope(j, g(j));
+        VectorXd coil_flux = phi;
+        if (leakage_ != 0.0)
+            for (const auto& circuit : model_.actuator.circuits) {
+                const auto& poles = circuit.poles;
+                const auto size = poles.size();
+                for (std::size_t t = 0; t < (size > 2 ? size : size - 1); ++t) {
+                    const int a = poles[t], b = poles[(t + 1) % size];
+                    const double leak = leakage_ * (turns_(a) * I(a) - turns_(b) * I(b));
+                    coil_flux(a) += leak;
+                    coil_flux(b) -= leak;
+                }
+            }
         State s;
-        s.force = -(dg * (area_.cwiseProduct(B).cwiseProduct(B) / (2 * mu0_)));
-        s.linkage = C_.transpose() * turns_.cwiseProduct(phi);
+        s.force = -(dg * half_squared_slope);
+        s.linkage = C_.transpose() * turns_.cwiseProduct(coil_flux);
         return s;
     }
 
 private:
+    // A_eff = A (1 + a g)(1 + b g) with a = k/w, b = k/l (no fringing: a = b = 0).
+    [[nodiscard]] double reluctance(Index j, double g) const {
+        const double widen = (1 + widen_width_(j) * g) * (1 + widen_length_(j) * g);
+        return g / (mu0_ * area_(j) * widen) + iron_(j);
+    }
+    // d/dg of g/(μ0 A (1 + a g)(1 + b g)) = (1 − a b g²)/(μ0 A (1 + a g)²(1 + b g)²)
+    [[nodiscard]] double gap_reluctance_slope(Index j, double g) const {
+        const double a = widen_width_(j), b = widen_length_(j);
+        const double u = (1 + a * g) * (1 + b * g);
+        return (1 - a * b * g * g) / (mu0_ * area_(j) * u * u);
+    }
+
     const model::MagneticModel& model_;
     MatrixXd C_;
     VectorXd area_, turns_;
+    VectorXd iron_;                        // l/(μ0 μ_r A_fe) per pole [1/H]
+    VectorXd widen_width_, widen_length_;  // k/w, k/l per pole [1/m]
+    double leakage_ = 0.0;                 // slot permeance [H]
     double mu0_ = to_double(4 * GiNaC::Pi / GiNaC::numeric(10000000));
 };
 
