@@ -13,6 +13,7 @@
 
 #include "solve/illinois_root.hpp"
 #include "solve/parallel.hpp"
+#include "solve/power_optimal/kkt.hpp"
 #include "solve/power_optimal/power_optimal_inverse.hpp"
 
 namespace ambc::solve {
@@ -185,13 +186,10 @@ FluxLimitedTable build_flux_limited_table(const PowerOptimalProblem& p, const Fl
         t.sample_flux_ratio = c.flux_ratio;
         t.interpolation_samples = c.count;
         if (c.worst <= table_force_tolerance) return;
-        std::string where;
-        for (Eigen::Index j = 0; j < k; ++j)
-            where += fmt::format("{}{} {:.6g}", j ? ", " : "", p.force_names[static_cast<std::size_t>(j)], c.at(j));
         throw PowerOptimalError(fmt::format(
             "the interpolated flux-limited table misses the requested force by {:.3g}% of its largest capacity at "
-            "force ({}), more than the {:.3g}% it must meet: raise 'flux_limited_magnitudes'{}",
-            100 * c.worst, where, 100 * table_force_tolerance, k == 2 ? " or 'flux_limited_angles'" : ""));
+            "force {}, more than the {:.3g}% it must meet: raise 'flux_limited_magnitudes'{}",
+            100 * c.worst, direction_text(p, c.at, 6), 100 * table_force_tolerance, k == 2 ? " or 'flux_limited_angles'" : ""));
     };
 
     if (k == 1) {

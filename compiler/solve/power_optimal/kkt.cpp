@@ -20,13 +20,13 @@ double current_scale(const PowerOptimalProblem& p, const VectorXd& currents) {
     return std::max(currents.lpNorm<Eigen::Infinity>(), p.bias.lpNorm<Eigen::Infinity>());
 }
 
-std::string direction_text(const PowerOptimalProblem& p, const VectorXd& direction) {
+std::string direction_text(const PowerOptimalProblem& p, const VectorXd& direction, int digits) {
     std::string s = "(";
     for (Eigen::Index j = 0; j < direction.size(); ++j) {
         s += (j ? ", " : "");
         const auto& name = static_cast<std::size_t>(j) < p.force_names.size() ? p.force_names[static_cast<std::size_t>(j)]
                                                                               : "f" + std::to_string(j + 1);
-        s += fmt::format("{} {:.4g}", name, direction(j));
+        s += fmt::format("{} {:.{}g}", name, direction(j), digits);
     }
     return s + ")";
 }

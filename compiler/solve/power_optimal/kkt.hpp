@@ -22,7 +22,7 @@ double y_norm(const PowerOptimalProblem& problem);
 // max(‖i‖∞, ‖i_o‖∞): the scale of a current.
 double current_scale(const PowerOptimalProblem& problem, const Eigen::VectorXd& currents);
 // "(fx 12.5, fy -3)": a force for messages.
-std::string direction_text(const PowerOptimalProblem& problem, const Eigen::VectorXd& force);
+std::string direction_text(const PowerOptimalProblem& problem, const Eigen::VectorXd& force, int digits = 4);
 
 // The conditions at z = (i, λ, μ) for the force f: with `active` empty (and
 // `flux` unused) the unconstrained eq 14,

@@ -8,6 +8,7 @@
 #include "ir/physical_constants.hpp"
 #include "solve/bias/load_capacity.hpp"
 #include "solve/power_optimal/direct_minimisation.hpp"
+#include "solve/power_optimal/kkt.hpp"
 
 namespace ambc::solve {
 
@@ -160,13 +161,10 @@ PowerOptimalTable build_table(const PowerOptimalProblem& p, double force_max, in
     std::vector<double> nodes(static_cast<std::size_t>(magnitudes));
     for (int m = 0; m < magnitudes; ++m) nodes[static_cast<std::size_t>(m)] = m * h;
     const auto fold_error = [&](const Fold& fold) {
-        std::string where;
-        for (Eigen::Index j = 0; j < k; ++j)
-            where += fmt::format("{}{} {:.6g}", j ? ", " : "", p.force_names[static_cast<std::size_t>(j)], fold.direction(j));
         return PowerOptimalError(fmt::format(
             "the KKT matrix of eq 15 turns singular (a fold of the power-optimal map) at force magnitude {:.6g} in "
-            "direction ({}): no table is emitted past it; lower force_max below {:.6g}",
-            fold.magnitude, where, fold.magnitude));
+            "direction {}: no table is emitted past it; lower force_max below {:.6g}",
+            fold.magnitude, direction_text(p, fold.direction, 6), fold.magnitude));
     };
     const auto allocate = [&] { table.values.assign(table.node_count() * table.vectors_per_node() * static_cast<std::size_t>(s), 0.0); };
 
