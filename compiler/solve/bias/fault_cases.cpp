@@ -10,6 +10,7 @@
 #include "model/coil_basis.hpp"
 #include "solve/bias/bias_linearization.hpp"
 #include "solve/bias/capacity_optimiser.hpp"
+#include "solve/bias/case_evaluation.hpp"
 #include "solve/bias/stator_symmetry.hpp"
 #include "solve/parallel.hpp"
 
@@ -19,8 +20,6 @@ namespace {
 
 using Eigen::Index;
 using Eigen::MatrixXd;
-
-constexpr double pi = 3.14159265358979323846;
 
 // What one case needs that only the (single-threaded) GiNaC side can build.
 struct CaseSetup {
@@ -80,77 +79,7 @@ struct Solver {
 
     // Fills bias, capacities, limiting element, polar curve for a verified W.
     void evaluate(CaseSolution& c, const MatrixXd& Vs) const {
-        const Capacity cap = worst_direction_capacity(Vs, c.W, result.capacity_dofs, result.saturation);
-        c.W = balanced(c.W, cap.zeta);
-        const double bsat = *result.saturation;
-        if (fixed_bias)
-            c.bias = *fixed_bias;
-        else
-            c.bias = std::sqrt(*cap.load_capacity);
-        // Worst direction at the fixed c0: element i allows (B_sat - c0|Y_i0|) c0 / |Y_if|.
-        const MatrixXd Y = Vs * c.W;
-        // Symmetric stators tie elements and directions exactly: the first
-        // element within rounding of the worst is named, and a bias flux within
-        // rounding of zero reads as zero, so the report carries no rounding noise.
-        const double bias_noise = 1e-12 * Y.col(0).cwiseAbs().maxCoeff();
-        std::vector<double> bounds(static_cast<std::size_t>(Y.rows()), std::numeric_limits<double>::infinity());
-        std::vector<double> controls(bounds.size(), 0);
-        double worst = std::numeric_limits<double>::infinity();
-        for (Index i = 0; i < Y.rows(); ++i) {
-            double control = 0;
-            for (int k : result.capacity_dofs) control += Y(i, k + 1) * Y(i, k + 1);
-            control = std::sqrt(control);
-            if (control == 0) continue;
-            const auto ui = static_cast<std::size_t>(i);
-            controls[ui] = control;
-            bounds[ui] = std::max(0.0, bsat - c.bias * std::abs(Y(i, 0))) * c.bias / control;
-            worst = std::min(worst, bounds[ui]);
-        }
-        for (Index i = 0; i < Y.rows(); ++i) {
-            const auto ui = static_cast<std::size_t>(i);
-            if (!(bounds[ui] <= worst * (1 + 1e-9))) continue;
-            c.limiting = ui;
-            c.limiting_direction = Eigen::VectorXd(static_cast<Index>(result.capacity_dofs.size()));
-            for (std::size_t k = 0; k < result.capacity_dofs.size(); ++k)
-                c.limiting_direction(static_cast<Index>(k)) =
-                    (Y(i, 0) < -bias_noise ? -1.0 : 1.0) * Y(i, result.capacity_dofs[k] + 1) / controls[ui];
-            break;
-        }
-        c.load_capacity = worst;
-        const auto p = static_cast<Index>(model.dof_count);
-        c.axis_capacity.clear();
-        for (Index k = 0; k < p; ++k) {
-            Eigen::VectorXd u = Eigen::VectorXd::Zero(p);
-            u(k) = 1;
-            const double plus = capacity_along(Vs, c.W, c.bias, u, bsat);
-            const double minus = capacity_along(Vs, c.W, c.bias, -u, bsat);
-            c.axis_capacity.push_back(std::min(plus, minus));
-        }
-        c.polar.clear();
-        std::vector<int> translations;
-        for (std::size_t k = 0; k < model.dof_count; ++k)
-            if (model.actuator.dofs[k].kind == ir::DofKind::translation) translations.push_back(static_cast<int>(k));
-        if (translations.size() >= 2) {
-            for (int step = 0; step < 72; ++step) {
-                const double angle = step * 5.0;
-                Eigen::VectorXd u = Eigen::VectorXd::Zero(p);
-                u(translations[0]) = std::cos(angle * pi / 180);
-                u(translations[1]) = std::sin(angle * pi / 180);
-                c.polar.push_back({angle, capacity_along(Vs, c.W, c.bias, u, bsat)});
-            }
-        }
-        c.residual = eq27_residual(nominal.force_matrices(c.K), c.W);
-        const KktTest kkt = kkt_test(system_for(c.K), Vs, c.W, result.capacity_dofs);
-        c.certificate.kkt_residual = kkt.residual;
-        c.certificate.active = kkt.active;
-        c.certificate.first_order_optimal = kkt.residual <= kkt_tolerance;
-        c.certificate.upper_bound = result.pole_flux_bound;
-        if (result.pole_flux_bound && c.load_capacity)
-            c.certificate.gap = std::max(0.0, 1 - *c.load_capacity / *result.pole_flux_bound);
-        c.capacity_back_iron_unlimited =
-            worst_direction_capacity(result.flux_map_without_back_iron.S * nominal.V * c.K, c.W, result.capacity_dofs,
-                                     result.saturation)
-                .load_capacity;
+        evaluate_case(c, {model, nominal, result, fixed_bias}, Vs, system_for(c.K));
     }
 
     // Accepts W only if eq 27 holds (polishing with a few eq 72 steps if rounding drifted).

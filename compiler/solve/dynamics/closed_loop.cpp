@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "model/magnetic_model.hpp"
+#include "solve/dynamics/controller_realisation.hpp"
 #include "solve/dynamics/dynamics.hpp"
 #include "solve/nominal.hpp"
 
@@ -20,69 +21,6 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 constexpr double two_pi = 6.283185307179586476925286766559;
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-
-// ---- the controller ------------------------------------------------------
-
-std::vector<double> coefficients(const GiNaC::ex& polynomial, const GiNaC::symbol& x) {
-    std::vector<double> c;
-    const GiNaC::ex p = polynomial.expand();
-    for (int k = 0; k <= p.degree(x); ++k) c.push_back(to_double(p.coeff(x, k)));
-    return c;
-}
-
-// One controller row u_r = Σ_k C_rk e_k over the row's least common
-// denominator (exact), so that a row's realisation has no duplicated poles:
-// two entries with an integrator realised apart would leave a second, loose
-// integrator in the loop, a closed-loop pole at 0 the controller does not have.
-StateSpace realise_row(const std::vector<ir::TransferFunction>& row, std::size_t r) {
-    using ir::polynomial;
-    const GiNaC::symbol x("x");
-    std::vector<std::vector<double>> numerators(row.size(), std::vector<double>{0.0});
-    const ir::RowDenominator denominator = ir::row_common_denominator(row, x);
-    if (denominator.all_zero) return realise_common({1.0}, numerators);
-    if (!denominator.common)  // the front end refuses this row already; kept for IR built elsewhere
-        throw SpecError(row[denominator.failing_entry].where, ir::irrational_row_message(r + 1));
-    const GiNaC::ex& common = *denominator.common;
-    std::vector<std::size_t> nonzero;
-    for (std::size_t k = 0; k < row.size(); ++k)
-        if (!(row[k].numerator.size() == 1 && row[k].numerator[0].is_zero())) nonzero.push_back(k);
-    for (std::size_t k : nonzero) {
-        const GiNaC::ex factor = GiNaC::normal(common / polynomial(row[k].denominator, x));
-        numerators[k] = coefficients(GiNaC::normal(polynomial(row[k].numerator, x) * factor), x);
-    }
-    return realise_common(coefficients(common, x), numerators);
-}
-
-// Commands x dofs, rows realised one by one and stacked.
-StateSpace realise_controller(const ir::Controller& c) {
-    std::vector<StateSpace> rows;
-    Index states = 0;
-    for (std::size_t r = 0; r < c.matrix.size(); ++r) {
-        rows.push_back(realise_row(c.matrix[r], r));
-        states += rows.back().A.rows();
-    }
-    const auto inputs = static_cast<Index>(c.matrix.front().size());
-    const auto outputs = static_cast<Index>(c.matrix.size());
-    StateSpace k;
-    k.A = MatrixXd::Zero(states, states);
-    k.B = MatrixXd::Zero(states, inputs);
-    k.C = MatrixXd::Zero(outputs, states);
-    k.D = MatrixXd::Zero(outputs, inputs);
-    Index at = 0;
-    for (Index r = 0; r < outputs; ++r) {
-        const auto& row = rows[static_cast<std::size_t>(r)];
-        const Index n = row.A.rows();
-        if (n > 0) {
-            k.A.block(at, at, n, n) = row.A;
-            k.B.middleRows(at, n) = row.B;
-            k.C.block(r, at, 1, n) = row.C;
-        }
-        k.D.row(r) = row.D;
-        for (Index i = 0; i < n; ++i) k.states.push_back(fmt::format("controller {} state {}", r + 1, i + 1));
-        at += n;
-    }
-    return k;
-}
 
 // ---- the loop --------------------------------------------------------------
 
