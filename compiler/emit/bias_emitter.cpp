@@ -27,7 +27,7 @@ GeneratedFile emit_bias_header(const model::MagneticModel& model, const solve::N
                                const solve::LinearizationResult& result) {
     const auto& a = model.actuator;
     const std::size_t sets = a.coils.sets.size(), p = model.dof_count;
-    data context;
+    TemplateContext context;
     context.set("name", a.name);
     context.set("version", std::string(ambc::version));
     context.set("spec", a.spec_basename);
@@ -50,17 +50,28 @@ GeneratedFile emit_bias_header(const model::MagneticModel& model, const solve::N
 
     // Feasible cases only, base first; each as its coil currents' bias part
     // c0·W_0 and gains W_k/c0 (eq 28 with the set currents the amplifiers drive).
-    data cases{data::type::list};
+    // One entry per case for the header comment, the bank and its flux
+    // bank (the templates lay them out; numbers come formatted from cxx_literals).
+    std::vector<data> entries;
     std::vector<std::pair<std::uint64_t, std::size_t>> masks;
     std::size_t count = 0;
-    std::string bank = "{{\n";
     // Element flux densities per case, B = S V K W [c0; F/c0] (eq 38-39), for the saturating inverse.
     const Eigen::MatrixXd& S = result.flux_map.S;
-    std::string flux_bank = "{{\n";
+    const auto rows = [](const std::vector<std::vector<double>>& matrix) {
+        data list{data::type::list};
+        for (std::size_t r = 0; r < matrix.size(); ++r) {
+            data row;
+            row.set("row", braced_row(matrix[r]));
+            row.set("last", data(r + 1 == matrix.size()));
+            list.push_back(row);
+        }
+        return list;
+    };
     for (const auto& c : result.cases) {
         if (!c.feasible) continue;
         const Eigen::MatrixXd I = c.K * c.W;  // pole currents per column of W
-        std::vector<double> bias(sets), gain;
+        std::vector<double> bias(sets);
+        std::vector<std::vector<double>> gain(sets, std::vector<double>(p));
         std::uint64_t mask = 0;
         for (int s : c.failed_sets) mask |= std::uint64_t{1} << s;
         for (std::size_t s = 0; s < sets; ++s) {
@@ -68,17 +79,9 @@ GeneratedFile emit_bias_header(const model::MagneticModel& model, const solve::N
             const bool failed = (mask >> s) & 1u;
             const double sign = first.sign;
             bias[s] = failed ? 0.0 : sign * I(first.pole, 0) * c.bias;
-        }
-        std::string gain_rows = "{{";
-        for (std::size_t s = 0; s < sets; ++s) {
-            const auto& first = a.coils.sets[s].members.front();
-            const bool failed = (mask >> s) & 1u;
-            std::vector<double> row(p);
             for (std::size_t k = 0; k < p; ++k)
-                row[k] = failed ? 0.0 : first.sign * I(first.pole, static_cast<Eigen::Index>(k + 1)) / c.bias;
-            gain_rows += (s ? ",\n          " : "") + braced_row(row);
+                gain[s][k] = failed ? 0.0 : first.sign * I(first.pole, static_cast<Eigen::Index>(k + 1)) / c.bias;
         }
-        gain_rows += "}}";
         std::string failed_text;
         for (int set : c.failed_sets) {
             failed_text += fmt::format("{}coil {} (pole", failed_text.empty() ? "" : ", ", set + 1);
@@ -86,30 +89,34 @@ GeneratedFile emit_bias_header(const model::MagneticModel& model, const solve::N
                 failed_text += fmt::format(" {}", a.poles[static_cast<std::size_t>(m.pole)].number);
             failed_text += ")";
         }
+        const Eigen::MatrixXd Y = S * nominal.V * I;  // elements x (p+1)
+        std::vector<double> flux_bias(static_cast<std::size_t>(Y.rows()));
+        std::vector<std::vector<double>> flux_gain(flux_bias.size(), std::vector<double>(p));
+        for (Eigen::Index e = 0; e < Y.rows(); ++e) {
+            flux_bias[static_cast<std::size_t>(e)] = Y(e, 0) * c.bias;
+            for (std::size_t k = 0; k < p; ++k)
+                flux_gain[static_cast<std::size_t>(e)][k] = Y(e, static_cast<Eigen::Index>(k + 1)) / c.bias;
+        }
         data d;
         d.set("index", std::to_string(count));
         d.set("failed", failed_text.empty() ? std::string("none") : failed_text);
         d.set("mask", std::to_string(mask));
         d.set("c0", scalar_literal(c.bias));
         d.set("capacity", scalar_literal(*c.load_capacity));
-        cases.push_back(d);
-        bank += std::string(count ? ",\n" : "") + "    Case<T>{fault_mask{" + std::to_string(mask) + "u}, " + scalar_literal(c.bias) +
-                ", " + scalar_literal(*c.load_capacity) + ",\n      " + braced_row(bias) + ",\n      " + gain_rows + "}";
-        const Eigen::MatrixXd Y = S * nominal.V * I;  // elements x (p+1)
-        std::vector<double> flux_bias(static_cast<std::size_t>(Y.rows()));
-        std::string flux_gain = "{{";
-        for (Eigen::Index e = 0; e < Y.rows(); ++e) {
-            flux_bias[static_cast<std::size_t>(e)] = Y(e, 0) * c.bias;
-            std::vector<double> row(p);
-            for (std::size_t k = 0; k < p; ++k) row[k] = Y(e, static_cast<Eigen::Index>(k + 1)) / c.bias;
-            flux_gain += (e ? ",\n          " : "") + braced_row(row);
-        }
-        flux_bank += std::string(count ? ",\n" : "") + "    CaseFlux<T>{" + braced_row(flux_bias) + ",\n      " + flux_gain + "}}}";
+        d.set("bias", braced_row(bias));
+        d.set("gain", rows(gain));
+        d.set("flux_bias", braced_row(flux_bias));
+        d.set("flux_gain", rows(flux_gain));
+        entries.push_back(d);
         masks.push_back({mask, count});
         ++count;
     }
+    data cases{data::type::list};
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+        entries[i].set("last", data(i + 1 == entries.size()));
+        cases.push_back(entries[i]);
+    }
     context.set("no_cases", data(count == 0));
-    context.set("case_flux", flux_bank + "\n}}");
     context.set("element_count", std::to_string(S.rows()));
     context.set("saturation", scalar_literal(*result.saturation));
     std::string labels;
@@ -121,7 +128,6 @@ GeneratedFile emit_bias_header(const model::MagneticModel& model, const solve::N
     context.set("base_linearized", base.feasible ? "true" : "false");
     context.set("infeasible", data(!base.feasible));
     context.set("reason", base.feasible ? std::string() : base.reason);
-    context.set("bank", bank + "\n}}");
     context.set("case_count", std::to_string(count));
 
     std::sort(masks.begin(), masks.end());

@@ -479,7 +479,7 @@ std::vector<GeneratedFile> emit_dynamics(const model::MagneticModel& model, cons
     const auto& el = *a.electrical;
     const auto& e = stage.numbers;
     const auto& d = stage.dynamics;
-    data context;
+    TemplateContext context;
     context.set("name", a.name);
     context.set("title", a.title.empty() ? std::string("actuator model") : a.title);
     context.set("version", std::string(ambc::version));
@@ -543,7 +543,7 @@ std::vector<GeneratedFile> emit_dynamics(const model::MagneticModel& model, cons
     if (d.plant) body += m_model("m.plant", *d.plant, d.plant_discrete);
     if (stage.closed_loop) body += m_closed_loop(*stage.closed_loop);
     body.pop_back();
-    data m_context;
+    TemplateContext m_context;
     m_context.set("name", a.name);
     m_context.set("title", a.title.empty() ? std::string("actuator model") : a.title);
     m_context.set("version", std::string(ambc::version));

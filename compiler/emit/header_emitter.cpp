@@ -128,7 +128,7 @@ GeneratedFile emit_header(const model::MagneticModel& model, const solve::Nomina
     const auto& a = model.actuator;
     const std::size_t n = model.pole_count, m = model.current_count, p = model.dof_count;
 
-    data context;
+    TemplateContext context;
     context.set("name", a.name);
     context.set("title", a.title.empty() ? std::string("actuator model") : a.title);
     context.set("version", std::string(ambc::version));

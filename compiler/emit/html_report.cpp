@@ -587,7 +587,7 @@ std::string closed_loop_section(const json& report) {
 }  // namespace
 
 std::string html_report(const json& report) {
-    data context;
+    TemplateContext context;
     context.set("name", escape_html(report["name"].get<std::string>()));
     context.set("title", escape_html(report["title"].get<std::string>()));
     context.set("version", std::string(ambc::version));

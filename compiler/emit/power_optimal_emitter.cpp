@@ -67,7 +67,7 @@ std::string braced_indices(const std::vector<int>& v) {
 }
 
 // The flux-limited table's part of the template context.
-void flux_limited_context(data& context, const model::MagneticModel& model, const solve::PowerOptimalSolution& solution,
+void flux_limited_context(TemplateContext& context, const model::MagneticModel& model, const solve::PowerOptimalSolution& solution,
                           const std::string& unit) {
     context.set("flux_limited", data(solution.flux_limited.has_value()));
     if (!solution.flux_limited) return;
@@ -118,7 +118,7 @@ GeneratedFile emit_power_optimal_header(const model::MagneticModel& model, const
     const auto& p = solution.problem;
     const bool polar = t.dof_count == 2;
 
-    data context;
+    TemplateContext context;
     context.set("name", a.name);
     context.set("version", std::string(ambc::version));
     context.set("spec", a.spec_basename);
