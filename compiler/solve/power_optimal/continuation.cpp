@@ -1,6 +1,7 @@
 // The continuation of the power-optimal inverse (power paper §3, eq 15):
-// the bias check of eq 10-11, the ray traced by CVODE with a Newton-corrected
-// node at each table magnitude and the fold located between nodes, and the
+// the bias check of eq 10-11, the ray traced by predictor-corrector steps (CVODE
+// where they fail) with a Newton-corrected node at each table magnitude and the
+// fold located between nodes, and the
 // saturation point along a traced ray. The conditions and the Newton are
 // kkt.cpp's; the flux-limited trace is flux_limited_trace.cpp.
 #include "solve/power_optimal/power_optimal.hpp"
@@ -15,6 +16,7 @@
 #include <limits>
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include "solve/illinois_root.hpp"
 #include "solve/power_optimal/kkt.hpp"
@@ -98,6 +100,9 @@ namespace {
 
 RayNodes integrate(const PowerOptimalProblem& p, const VectorXd& start_force, const VectorXd& start_currents,
                    const VectorXd& start_multipliers, const VectorXd& direction, const std::vector<double>& magnitudes);
+RayNodes integrate_cvode(const PowerOptimalProblem& p, const VectorXd& start_force, const VectorXd& start_currents,
+                         const VectorXd& start_multipliers, const VectorXd& direction,
+                         const std::vector<double>& magnitudes);
 
 }  // namespace
 
@@ -116,8 +121,117 @@ OptimalPoint continue_along(const PowerOptimalProblem& p, const OptimalPoint& fr
 
 namespace {
 
+// The ray by predictor-corrector steps (issue 17): from a point z(t) on the
+// branch, its slope z' = J⁻¹(0, u) and curvature z'' (second_sensitivity)
+// predict z(t + h) to O(h³), and Newton on eq 14 corrects it, usually in one
+// or two iterations, so a table node costs a few LU factorisations instead of
+// the tens of right-hand sides (each an LU) of an ODE solver's segment. A
+// step whose corrector fails or moves the prediction by more than a tenth of
+// the step is halved; a segment that needs steps below 1/64 of its length
+// (the branch turning fast, near a fold) is handed to CVODE, which earns its
+// place there with its error control. Nodes are Newton-corrected to the same
+// tolerance either way, and the fold tests are the ODE's: the slope's
+// equilibrated condition number and a change of sign of det J between nodes.
 RayNodes integrate(const PowerOptimalProblem& p, const VectorXd& start_force, const VectorXd& start_currents,
                    const VectorXd& start_multipliers, const VectorXd& direction, const std::vector<double>& magnitudes) {
+    const Eigen::Index s = p.set_count(), k = p.dof_count();
+    RayNodes out;
+    const auto factor = [&](const OptimalPoint& at) { return EquilibratedLu(kkt_matrix(p, at.currents, at.multipliers)); };
+    const auto det_sign = [&](const OptimalPoint& at) { return factor(at).determinant_sign(); };
+    OptimalPoint here{start_force, start_currents, start_multipliers, 0};
+    // One factorisation per accepted point: its fold test, det J's sign, the
+    // slope and curvature of the next prediction, and the chord corrector's steps.
+    EquilibratedLu lu = factor(here);
+    const double det_sign0 = lu.determinant_sign();
+    double t = 0;
+    double step_try = std::numeric_limits<double>::infinity();
+    for (double target : magnitudes) {
+        const double segment = target - t;
+        while (t < target) {
+            if (lu.rcond() < fold_rcond) {
+                out.fold = Fold{t, direction};
+                return out;
+            }
+            const VectorXd slope = sensitivity(lu, direction);
+            const VectorXd curvature = second_sensitivity(p, lu, slope, slope, VectorXd::Zero(s + k));
+            double step = std::min(target - t, step_try);
+            std::optional<OptimalPoint> next;
+            while (step >= segment / 64) {
+                const VectorXd predicted = slope * step + curvature * (step * step / 2);
+                VectorXd z(s + k);
+                z << here.currents + predicted.head(s), here.multipliers + predicted.tail(k);
+                const VectorXd force = start_force + (t + step) * direction;
+                std::optional<OptimalPoint> at = chord_correct(p, lu, force, z);
+                if (!at) {
+                    try {
+                        at = newton_correct(p, force, z.head(s), z.tail(k));
+                    } catch (const PowerOptimalError&) {
+                    }
+                }
+                if (at) {
+                    VectorXd moved(s + k);
+                    moved << at->currents - here.currents, at->multipliers - here.multipliers;
+                    if ((moved - predicted).lpNorm<Eigen::Infinity>() <= 0.1 * predicted.lpNorm<Eigen::Infinity>()) {
+                        next = std::move(at);
+                        break;
+                    }
+                }
+                step /= 2;
+            }
+            if (!next) {  // the branch turns too fast for the predictor: CVODE to the node
+                const RayNodes rest = integrate_cvode(p, start_force + t * direction, here.currents, here.multipliers,
+                                                      direction, {target - t});
+                if (rest.fold) {
+                    out.fold = Fold{t + rest.fold->magnitude, direction};
+                    return out;
+                }
+                here = rest.nodes.back();
+                here.force = start_force + target * direction;
+                t = target;
+            } else {
+                t = step >= target - t ? target : t + step;
+                here = std::move(*next);
+                step_try = 2 * step;
+            }
+            lu = factor(here);
+        }
+        // A singular point stepped over between nodes (the branch can stay
+        // smooth through a bifurcation) shows as a change of sign of det J.
+        // Bisection between the nodes locates it.
+        if (lu.determinant_sign() != det_sign0) {
+            double lo = out.nodes.empty() ? 0.0 : magnitudes[out.nodes.size() - 1], hi = target;
+            OptimalPoint below = out.nodes.empty()
+                                     ? OptimalPoint{start_force, start_currents, start_multipliers, 0}
+                                     : out.nodes.back();
+            while (hi - lo > 1e-10 * hi) {
+                const double mid = 0.5 * (lo + hi);
+                try {
+                    const VectorXd dz = sensitivity(p, below, direction);
+                    const OptimalPoint at = newton_correct(p, start_force + mid * direction,
+                                                           below.currents + (mid - lo) * dz.head(s),
+                                                           below.multipliers + (mid - lo) * dz.tail(k));
+                    if (det_sign(at) == det_sign0) {
+                        lo = mid;
+                        below = at;
+                    } else {
+                        hi = mid;
+                    }
+                } catch (const PowerOptimalError&) {
+                    hi = mid;  // singular to working precision: at the fold
+                }
+            }
+            out.fold = Fold{0.5 * (lo + hi), direction};
+            return out;
+        }
+        out.nodes.push_back(here);
+        out.factors.push_back(lu);
+    }
+    return out;
+}
+
+RayNodes integrate_cvode(const PowerOptimalProblem& p, const VectorXd& start_force, const VectorXd& start_currents,
+                         const VectorXd& start_multipliers, const VectorXd& direction,
+                         const std::vector<double>& magnitudes) {
     const Eigen::Index s = p.set_count(), k = p.dof_count();
     const Eigen::Index n = s + k;
     RayNodes out;

@@ -189,9 +189,12 @@ VectorXd sensitivity(const PowerOptimalProblem& p, const OptimalPoint& at, const
     return kkt_matrix(p, at.currents, at.multipliers).partialPivLu().solve(rhs);
 }
 
-VectorXd second_sensitivity(const PowerOptimalProblem& p, const OptimalPoint& at, const VectorXd& za,
-                            const VectorXd& zb, const VectorXd& db_rhs) {
-    // d/db [J(z) z_a] = J z_ab + J'(z)[z_b] z_a = d(0, a)/db.
+namespace {
+
+// d/db [J(z) z_a] = J z_ab + J'(z)[z_b] z_a = d(0, a)/db: the right-hand side
+// of J z_ab, J'(z)[z_b] z_a being the coupling.
+VectorXd second_sensitivity_rhs(const PowerOptimalProblem& p, const VectorXd& za, const VectorXd& zb,
+                                const VectorXd& db_rhs) {
     const Eigen::Index s = p.set_count(), k = p.dof_count();
     VectorXd coupling = VectorXd::Zero(s + k);
     for (Eigen::Index d = 0; d < k; ++d) {
@@ -200,8 +203,46 @@ VectorXd second_sensitivity(const PowerOptimalProblem& p, const OptimalPoint& at
         coupling.head(s) += zb(s + d) * (y * za.head(s)) + za(s + d) * (y * zb.head(s));
         coupling(s + d) = 2 * zb.head(s).dot(y * za.head(s));
     }
-    VectorXd rhs = db_rhs - coupling;
-    return kkt_matrix(p, at.currents, at.multipliers).partialPivLu().solve(rhs);
+    return db_rhs - coupling;
+}
+
+}  // namespace
+
+VectorXd second_sensitivity(const PowerOptimalProblem& p, const OptimalPoint& at, const VectorXd& za,
+                            const VectorXd& zb, const VectorXd& db_rhs) {
+    return kkt_matrix(p, at.currents, at.multipliers).partialPivLu().solve(second_sensitivity_rhs(p, za, zb, db_rhs));
+}
+
+VectorXd sensitivity(const EquilibratedLu& lu, const VectorXd& df) {
+    VectorXd rhs = VectorXd::Zero(lu.size());
+    rhs.tail(df.size()) = df;
+    return lu.solve(rhs);
+}
+
+VectorXd second_sensitivity(const PowerOptimalProblem& p, const EquilibratedLu& lu, const VectorXd& za,
+                            const VectorXd& zb, const VectorXd& db_rhs) {
+    return lu.solve(second_sensitivity_rhs(p, za, zb, db_rhs));
+}
+
+std::optional<OptimalPoint> chord_correct(const PowerOptimalProblem& p, const EquilibratedLu& lu, const VectorXd& force,
+                                          const VectorXd& start) {
+    const Eigen::Index s = p.set_count(), k = p.dof_count();
+    const KktConditions conditions{p, nullptr, no_rows_held};
+    VectorXd z = start, r;
+    conditions.evaluate(force, z, &r, nullptr);
+    double current = relative_measure(p, force, r, z.head(s));
+    // newton_correct's tolerances: done at 1e-14, accepted at 1e-12 once steps stop helping.
+    for (int step = 0; step < 12 && current > 1e-14; ++step) {
+        VectorXd trial = z - lu.solve(r), r_trial;
+        conditions.evaluate(force, trial, &r_trial, nullptr);
+        const double measured = relative_measure(p, force, r_trial, trial.head(s));
+        if (!(measured < current)) break;
+        z = std::move(trial);
+        r = std::move(r_trial);
+        current = measured;
+    }
+    if (!(current <= 1e-12)) return std::nullopt;
+    return OptimalPoint{force, z.head(s), z.tail(k), current};
 }
 
 }  // namespace ambc::solve

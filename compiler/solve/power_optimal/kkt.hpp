@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 
 #include <functional>
+#include <optional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -39,26 +40,6 @@ struct KktConditions {
                   Eigen::MatrixXd* jacobian) const;
 };
 
-// Below this equilibrated reciprocal condition number the KKT matrix is
-// singular for every practical purpose: the continuation's slope dz/ds would
-// carry no correct digit.
-inline constexpr double fold_rcond = 1e-11;
-
-// Row and column equilibration before judging singularity (J mixes amperes,
-// newtons and multipliers, so its raw condition number says little), and the
-// solve with the factors it made: one LU of M = R·J·C, J⁻¹ = C·M⁻¹·R.
-class EquilibratedLu {
-public:
-    explicit EquilibratedLu(const Eigen::MatrixXd& j);
-    [[nodiscard]] double rcond() const { return rcond_; }
-    [[nodiscard]] Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const;
-
-private:
-    Eigen::VectorXd row_, col_;
-    Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
-    double rcond_ = 0;
-};
-
 // How a Newton step solves J·step = r.
 enum class KktSolve {
     lu,               // refuse J when EquilibratedLu says singular, then partial-pivot LU of J itself
@@ -87,6 +68,20 @@ struct KktNewtonResult {
     KktNewtonOutcome outcome = KktNewtonOutcome::not_converged;
     double measure = 0;  // of the point z holds on return
 };
+
+// The unconstrained conditions' derivatives along the force with a
+// factorisation of J already at hand (power_optimal.hpp has the ones that
+// factor J themselves): J dz = (0, df), and d²z/(da db) as second_sensitivity.
+Eigen::VectorXd sensitivity(const EquilibratedLu& lu, const Eigen::VectorXd& df);
+Eigen::VectorXd second_sensitivity(const PowerOptimalProblem& problem, const EquilibratedLu& lu,
+                                   const Eigen::VectorXd& za, const Eigen::VectorXd& zb, const Eigen::VectorXd& db_rhs);
+
+// Newton on eq 14 at `force` from z = (i, λ) with one factorisation of J kept
+// throughout (the chord method): from a prediction close to the branch it
+// reaches newton_correct's tolerance with back-substitutions only. nullopt
+// when it has not within 12 steps (the caller then takes full Newton steps).
+std::optional<OptimalPoint> chord_correct(const PowerOptimalProblem& problem, const EquilibratedLu& lu,
+                                          const Eigen::VectorXd& force, const Eigen::VectorXd& z);
 
 // Newton on the conditions from z, in place.
 KktNewtonResult kkt_newton(const KktConditions& conditions, const Eigen::VectorXd& force, Eigen::VectorXd& z,

@@ -7,9 +7,10 @@
 // and its Jacobian, the KKT matrix of eq 15 (rows of the constraint block
 // carry the factor 2 of d(i'Yi) = 2 i'Y di):
 //   J = [ Q + Σ λ_j Y_j   Y_1 i … Y_k i ;  2 i'Y_1 … 2 i'Y_k   0 ].
-// Along a ray f = s·u the continuation ODE is J dz/ds = (0, u). CVODE
-// integrates it; at every table node Newton on r = 0 removes the integrator's
-// drift, so each stored point is a KKT point to round-off, not to rtol.
+// Along a ray f = s·u the continuation ODE is J dz/ds = (0, u). Quadratic
+// predictor steps from its slope and curvature, corrected by Newton on r = 0,
+// follow it (CVODE takes over where the branch turns too fast for them), so
+// each stored point is a KKT point to round-off, not to an integrator's rtol.
 //
 // Units are the model's: amperes, newtons (N·m for rotations), Y_j in N/A².
 #pragma once
@@ -20,6 +21,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "solve/power_optimal/equilibrated_lu.hpp"
 
 namespace ambc::solve {
 
@@ -89,12 +92,14 @@ struct Fold {
 
 struct RayNodes {
     std::vector<OptimalPoint> nodes;  // at the requested magnitudes, Newton-corrected
+    std::vector<EquilibratedLu> factors;  // J of eq 15 at each node, factored (its derivatives cost a solve each)
     std::optional<Fold> fold;         // set when the ray stopped early: nodes holds those before it
 };
 
-// Integrates eq 15 along f = s·direction from s = 0 with CVODE (Adams,
-// rtol 1e-10) and corrects each node at s = magnitudes[m] (ascending, ≥ 0)
-// with Newton.
+// Follows eq 15 along f = s·direction from s = 0 by predictor-corrector steps
+// (CVODE, Adams, rtol 1e-10, where the branch turns too fast for them; see
+// continuation.cpp) and corrects each node at s = magnitudes[m] (ascending,
+// ≥ 0) with Newton to a relative residual of 1e-14.
 RayNodes trace_ray(const PowerOptimalProblem& problem, const Eigen::VectorXd& direction,
                    const std::vector<double>& magnitudes);
 

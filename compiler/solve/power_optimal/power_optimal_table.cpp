@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "solve/parallel.hpp"
 #include "solve/power_optimal/kkt.hpp"
 
 namespace ambc::solve {
@@ -61,7 +62,11 @@ PowerOptimalTable build_table(const PowerOptimalProblem& p, double force_max, in
     table.angles = angles;
     allocate();
     const double ddiamond = 4.0 / angles;
-    for (int a = 0; a < angles; ++a) {
+    // Rays are independent and write their own nodes: two threads, and the
+    // fold of the lowest angle reported, as a sequential loop would.
+    std::vector<double> ray_residual(static_cast<std::size_t>(angles), 0.0);
+    in_parallel(static_cast<std::size_t>(angles), solver_threads(), [&](std::size_t ray_index) {
+        const int a = static_cast<int>(ray_index);
         double dtheta_ddiamond = 0;
         const double theta = angle_of_diamond(a * ddiamond, &dtheta_ddiamond);
         const double dtheta = ddiamond * dtheta_ddiamond;  // one cell's θ-derivative scale at this node
@@ -72,19 +77,21 @@ PowerOptimalTable build_table(const PowerOptimalProblem& p, double force_max, in
         if (ray.fold) throw fold_error(*ray.fold);
         for (int m = 0; m < magnitudes; ++m) {
             const OptimalPoint& at = ray.nodes[static_cast<std::size_t>(m)];
-            table.max_residual = std::max(table.max_residual, at.residual);
-            const VectorXd z_s = sensitivity(p, at, u);
-            const VectorXd z_theta = sensitivity(p, at, nodes[static_cast<std::size_t>(m)] * normal);
+            ray_residual[ray_index] = std::max(ray_residual[ray_index], at.residual);
+            const EquilibratedLu& lu = ray.factors[static_cast<std::size_t>(m)];  // J at the node, from the trace
+            const VectorXd z_s = sensitivity(lu, u);
+            const VectorXd z_theta = sensitivity(lu, nodes[static_cast<std::size_t>(m)] * normal);
             VectorXd rhs = VectorXd::Zero(s + k);
             rhs.tail(k) = normal;
-            const VectorXd z_s_theta = second_sensitivity(p, at, z_s, z_theta, rhs);
+            const VectorXd z_s_theta = second_sensitivity(p, lu, z_s, z_theta, rhs);
             const std::size_t node = table.node(static_cast<std::size_t>(a), m);
             table.vector(node, 0) = at.currents;
             table.vector(node, 1) = h * z_s.head(s);
             table.vector(node, 2) = dtheta * z_theta.head(s);
             table.vector(node, 3) = h * dtheta * z_s_theta.head(s);
         }
-    }
+    });
+    for (double r : ray_residual) table.max_residual = std::max(table.max_residual, r);
     return table;
 }
 
