@@ -154,9 +154,11 @@ RayNodes integrate(const PowerOptimalProblem& p, const VectorXd& start_force, co
             }
             const VectorXd slope = sensitivity(lu, direction);
             const VectorXd curvature = second_sensitivity(p, lu, slope, slope, VectorXd::Zero(s + k));
-            double step = std::min(target - t, step_try);
+            // A last sliver of the segment (rounding of t + step) goes with the step before it.
+            double step = target - t <= 1.0001 * step_try ? target - t : step_try;
+            const double smallest = std::min(target - t, segment / 64);
             std::optional<OptimalPoint> next;
-            while (step >= segment / 64) {
+            while (step >= smallest) {
                 const VectorXd predicted = slope * step + curvature * (step * step / 2);
                 VectorXd z(s + k);
                 z << here.currents + predicted.head(s), here.multipliers + predicted.tail(k);
