@@ -231,6 +231,9 @@ RayNodes integrate(const PowerOptimalProblem& p, const VectorXd& start_force, co
     return out;
 }
 
+// CVODE along the ray, Newton-correcting at each magnitude; a fold is where
+// the right-hand side finds J singular. (integrate, its one caller, checks
+// det J's sign at the nodes.)
 RayNodes integrate_cvode(const PowerOptimalProblem& p, const VectorXd& start_force, const VectorXd& start_currents,
                          const VectorXd& start_multipliers, const VectorXd& direction,
                          const std::vector<double>& magnitudes) {
@@ -268,8 +271,6 @@ RayNodes integrate_cvode(const PowerOptimalProblem& p, const VectorXd& start_for
     if (!nls || CVodeSetNonlinearSolver(cvode.get(), nls.get()) != CV_SUCCESS)
         throw PowerOptimalError("SUNDIALS: cannot attach the fixed-point solver");
 
-    const double det_sign0 =
-        kkt_matrix(p, start_currents, start_multipliers).partialPivLu().determinant() > 0 ? 1.0 : -1.0;
     realtype t = 0;
     for (double target : magnitudes) {
         if (target > t) {
@@ -283,37 +284,6 @@ RayNodes integrate_cvode(const PowerOptimalProblem& p, const VectorXd& start_for
             }
         }
         OptimalPoint point = newton_correct(p, start_force + target * direction, state.head(s), state.tail(k));
-        // A singular point stepped over between nodes (the ODE need not blow up
-        // there: a bifurcation can leave the branch smooth) shows as a change
-        // of sign of det J. Bisection between the nodes locates it.
-        const auto det_sign = [&](const OptimalPoint& at) {
-            return kkt_matrix(p, at.currents, at.multipliers).partialPivLu().determinant() > 0 ? 1.0 : -1.0;
-        };
-        if (det_sign(point) != det_sign0) {
-            double lo = out.nodes.empty() ? 0.0 : magnitudes[out.nodes.size() - 1], hi = target;
-            OptimalPoint below = out.nodes.empty()
-                                     ? OptimalPoint{start_force, start_currents, start_multipliers, 0}
-                                     : out.nodes.back();
-            while (hi - lo > 1e-10 * hi) {
-                const double mid = 0.5 * (lo + hi);
-                try {
-                    const VectorXd dz = sensitivity(p, below, direction);
-                    const OptimalPoint at = newton_correct(p, start_force + mid * direction,
-                                                           below.currents + (mid - lo) * dz.head(s),
-                                                           below.multipliers + (mid - lo) * dz.tail(k));
-                    if (det_sign(at) == det_sign0) {
-                        lo = mid;
-                        below = at;
-                    } else {
-                        hi = mid;
-                    }
-                } catch (const PowerOptimalError&) {
-                    hi = mid;  // singular to working precision: at the fold
-                }
-            }
-            out.fold = Fold{0.5 * (lo + hi), direction};
-            return out;
-        }
         out.nodes.push_back(std::move(point));
     }
     return out;
