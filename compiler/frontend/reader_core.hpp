@@ -58,7 +58,8 @@ bool has_symbols(const ex& e);
 inline const std::vector<std::string> top_level_keys = {"name",    "title",    "parameters", "dofs", "pole_defaults",
                                                         "poles",   "circuits", "coils",      "iron",
                                                         "amplifier", "operating_point", "eddy_currents", "plant",
-                                                        "linearization", "faults", "inverse", "sensor", "controller"};
+                                                        "linearization", "faults", "inverse", "sensor", "controller",
+                                                        "geometry"};
 inline const std::vector<std::string> amplifier_keys = {"voltage_gain", "current_gain", "sense_resistance", "bus_voltage",
                                                         "sample_rate"};
 inline const std::vector<std::string> operating_point_keys = {"currents"};
@@ -81,6 +82,8 @@ inline const std::vector<std::string> iron_path_keys = {"area", "length"};
 inline const std::vector<std::string> inverse_keys = {"kind",         "bias",         "weights",
                                                       "force_max",    "angles",       "magnitudes",
                                                       "flux_limited", "flux_limited_angles", "flux_limited_magnitudes"};
+inline const std::vector<std::string> geometry_keys = {"rotor_radius", "pole_width", "slot_depth", "back_iron",
+                                                       "stack_length", "shaft_radius", "coil_fill"};
 inline const std::vector<std::string> bias_keys = {"scheme", "magnitude"};
 
 struct Field {
@@ -289,6 +292,9 @@ private:
     NameScope constant_scope_with_variable(RationalUse use);
     bool read_distribution(const Field& field, ir::Controller& c);
     bool read_control(const Fields& top, ir::Electrical& electrical);
+
+    // ---- geometry.cpp: the cross-section for `ambc fem` (ir/geometry.hpp)
+    void read_geometry(const Field& field);
 };
 
 }  // namespace ambc::spec::detail

@@ -70,6 +70,7 @@ void SpecReader::read_spec(const YAML::Node& root) {
     if (const Field* f = top.find("inverse")) read_inverse(*f);
     if (dofs) check_dofs_used();
     read_electrical(top, root_where);
+    if (const Field* f = top.find("geometry")) read_geometry(*f);
     warn_about_repeated_poles();
 }
 

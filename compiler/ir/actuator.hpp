@@ -15,6 +15,7 @@
 
 #include "ir/diagnostics.hpp"
 #include "ir/electrical.hpp"
+#include "ir/geometry.hpp"
 #include "ir/linearization.hpp"
 #include "ir/inverse.hpp"
 
@@ -118,6 +119,7 @@ struct Actuator {
     // Present when the spec has iron.saturation or a `linearization`/`faults` key.
     std::optional<Linearization> linearization;
     std::optional<PowerOptimalInverse> power_optimal;  // the spec's `inverse: {kind: power_optimal}`
+    std::optional<Geometry> geometry;  // the cross-section for `ambc fem` (ir/geometry.hpp); no effect on the model
     // What the reader found suspicious but not wrong (two poles in one place),
     // in file order; the driver prints them for check, report and compile alike.
     std::vector<Diagnostic> warnings;
