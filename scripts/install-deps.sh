@@ -8,7 +8,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libkainjow-mustache-dev
   libnlopt-cxx-dev coinor-libipopt-dev
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
-  clang libclang-rt-14-dev chromium octave
+  clang libclang-rt-14-dev chromium octave gmsh getdp
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -4,6 +4,7 @@
 //   ambc compile SPEC... -o DIR     write DIR/<name>/: <name>.hpp, <name>.json, ...
 //   ambc outputs SPEC... [-o DIR]   the files compile would write, one a line
 //   ambc report  SPEC [--json] [--html DIR]   the derived model, as text, JSON or a page
+//   ambc fem     SPEC [-o DIR] [--mesh F]     finite-element check of the circuit model (gmsh, GetDP)
 //   ambc help [COMMAND]
 //
 // Exit status (also in `ambc --help` and README.md): see kExitCodes below.
@@ -31,6 +32,8 @@
 #include "emit/output_plan.hpp"
 #include "emit/output_writer.hpp"
 #include "emit/text_report.hpp"
+#include "emit/gnuplot.hpp"
+#include "fem/fem_check.hpp"
 #include "ir/diagnostics.hpp"
 #include "pipeline.hpp"
 #include "frontend/spec_reader.hpp"
@@ -259,10 +262,26 @@ int run(CLI::App& app, int argc, char** argv) {
     report->add_option("spec", specs, "actuator spec (YAML)")->required()->expected(1);
     report->add_flag("--json", as_json, "one JSON object on stdout");
     auto* html_option = report->add_option("--html", html_dir, "write a design report page to DIR/index.html");
+    std::string fem_dir;
+    ambc::fem::FemOptions fem_options;
+    bool fem_no_convergence = false;
+    auto* fem = app.add_subcommand("fem", "Check the circuit model against a 2-D finite-element solution of the spec's geometry "
+                                          "(gmsh and GetDP)");
+    fem->add_option("spec", specs, "actuator spec (YAML) with a geometry: block")->required()->expected(1);
+    fem->add_option("-o,--output", fem_dir, "write fem.json, fem_forces.svg and the nominal model's .geo/.pro to DIR "
+                                            "(default: <name>_fem)");
+    fem->add_option("--mesh", fem_options.mesh, "element size in the air gap, in units of the gap (default 0.25)")
+        ->check(CLI::Range(0.01, 2.0));
+    fem->add_option("--displacement", fem_options.displacement, "rotor displacement of the displaced points, in units of the gap "
+                                                                "(default 0.1)")
+        ->check(CLI::Range(0.001, 0.2));
+    fem->add_option("-j,--jobs", fem_options.parallel, "solver processes at once (default 2)")->check(CLI::Range(1, 64));
+    fem->add_flag("--small", fem_options.small, "three operating points only (nominal bias, control, displaced)");
+    fem->add_flag("--no-convergence", fem_no_convergence, "skip the solve at half the mesh size");
     std::string help_topic;
     auto* help = app.add_subcommand("help", "Show this help, or a command's");
     help->add_option("command", help_topic, "a command");
-    for (auto* sub : {check, compile, outputs, report, help}) sub->fallthrough();
+    for (auto* sub : {check, compile, outputs, report, fem, help}) sub->fallthrough();
 
     if (argc <= 1) {
         std::fputs(app.help().c_str(), stderr);
@@ -270,8 +289,8 @@ int run(CLI::App& app, int argc, char** argv) {
     }
     if (const std::string first = argv[1]; !first.empty() && first[0] != '-') {
         bool known = false;
-        for (auto* sub : {check, compile, outputs, report, help}) known = known || sub->get_name() == first;
-        if (!known) throw UsageError("unknown command '" + first + "' (commands: check, compile, outputs, report, help)");
+        for (auto* sub : {check, compile, outputs, report, fem, help}) known = known || sub->get_name() == first;
+        if (!known) throw UsageError("unknown command '" + first + "' (commands: check, compile, outputs, report, fem, help)");
     }
     app.parse(argc, argv);
     (void)output_option;
@@ -282,9 +301,9 @@ int run(CLI::App& app, int argc, char** argv) {
         if (help_topic.empty()) out.write(app.help());
         else {
             CLI::App* topic = nullptr;
-            for (auto* sub : {check, compile, outputs, report, help})
+            for (auto* sub : {check, compile, outputs, report, fem, help})
                 if (sub->get_name() == help_topic) topic = sub;
-            if (topic == nullptr) throw UsageError("no command '" + help_topic + "'; commands: check, compile, outputs, report, help");
+            if (topic == nullptr) throw UsageError("no command '" + help_topic + "'; commands: check, compile, outputs, report, fem, help");
             out.write(topic->help());
         }
         out.finish();
@@ -325,6 +344,26 @@ int run(CLI::App& app, int argc, char** argv) {
     std::vector<ambc::Compilation> compilations;
     for (const auto& a : actuators) compilations.push_back(ambc::compile_actuator(a, progress));
 
+    if (fem->parsed()) {
+        const auto& c = compilations.front();
+        fem_options.convergence = !fem_no_convergence;
+        const auto result = ambc::fem::run_fem_check(c, fem_options, progress);
+        const fs::path dir = fem_dir.empty() ? fs::path(c.model.actuator.name + "_fem") : fs::path(fem_dir);
+        fs::create_directories(dir);
+        ambc::emit::write_file_atomically(dir / "fem.json", ambc::fem::fem_json(result).dump(2) + "\n");
+        if (!result.points.empty()) {
+            const auto& nominal_point = result.points.front().point;
+            ambc::emit::write_file_atomically(dir / "model.geo",
+                                              ambc::fem::geo_file(result.section, nominal_point, ambc::fem::MeshOptions{fem_options.mesh}));
+            ambc::emit::write_file_atomically(dir / "model.pro",
+                                              ambc::fem::pro_file(result.section, nominal_point, result.iron.relative));
+            ambc::emit::write_file_atomically(dir / "fem_forces.svg", ambc::emit::plot_svg(ambc::fem::fem_plot(result)) + "\n");
+        }
+        out.write(ambc::fem::fem_table(result));
+        if (verbosity != Verbosity::quiet) std::fprintf(stderr, "wrote %s\n", (dir / "fem.json").lexically_normal().c_str());
+        out.finish();
+        return exit_ok;
+    }
     if (report->parsed()) {
         const auto& c = compilations.front();
         const auto report_json = ambc::report_json(c);

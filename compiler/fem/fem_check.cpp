@@ -1,0 +1,402 @@
+#include "fem/fem_check.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "solve/nominal.hpp"
+
+namespace ambc::fem {
+
+namespace {
+
+using GiNaC::ex;
+
+double value_at(const ex& e, const GiNaC::exmap& at) {
+    const ex v = e.subs(at, GiNaC::subs_options::no_pattern).evalf();
+    if (!GiNaC::is_a<GiNaC::numeric>(v)) throw std::logic_error("fem: an expression did not evaluate to a number");
+    return GiNaC::ex_to<GiNaC::numeric>(v).to_double();
+}
+
+// The dofs that move the rotor in the plane: ∂g_k/∂q_j = -u_k·d_j for every
+// pole k, with d_j the rotor's displacement per unit of q_j. A dof the gaps do
+// not depend on is held at nominal; one they depend on otherwise (a tilt, an
+// axial dof) cannot be drawn in a cross-section.
+void find_plane_dofs(const model::MagneticModel& model, const CrossSection& section, FemCheck& check,
+                     std::vector<std::size_t>& indices) {
+    const std::size_t n = model.pole_count;
+    Eigen::MatrixXd U(n, 2);
+    for (std::size_t k = 0; k < n; ++k) U.row(static_cast<Eigen::Index>(k)) << std::cos(section.pole_angles[k]), std::sin(section.pole_angles[k]);
+    for (std::size_t j = 0; j < model.dof_count; ++j) {
+        Eigen::VectorXd gradient(n);
+        for (std::size_t k = 0; k < n; ++k)
+            gradient(static_cast<Eigen::Index>(k)) = solve::to_double(model.gap_gradient[j][k].subs(model.nominal));
+        const double scale = gradient.cwiseAbs().maxCoeff();
+        if (scale == 0) continue;
+        const Eigen::Vector2d d = U.colPivHouseholderQr().solve(-gradient);
+        const double residual = (U * d + gradient).cwiseAbs().maxCoeff();
+        const auto& dof = model.actuator.dofs[j];
+        if (dof.kind != ir::DofKind::translation || residual > 1e-9 * scale)
+            throw SpecError(dof.where, fmt::format("`ambc fem` models a cross-section: dof '{}' changes the gaps, but not as "
+                                                   "a translation of the rotor in the plane of the poles (g = g0 - x cos(theta) "
+                                                   "- y sin(theta))",
+                                                   dof.name));
+        check.plane_dofs.push_back(dof.name);
+        check.dof_directions.push_back({d(0), d(1)});
+        indices.push_back(j);
+    }
+    if (indices.empty())
+        throw SpecError(model.actuator.geometry->where, "`ambc fem` needs a dof that moves the rotor; the gaps depend on none");
+}
+
+}  // namespace
+
+IronPermeability iron_permeability(const ir::Actuator& actuator) {
+    static_cast<void>(actuator);
+    // Until iron.permeability exists in the spec (issue 16, the circuit half),
+    // one fixed value.
+    return {1000.0, "a fixed placeholder until the spec gives iron.permeability"};
+}
+
+FemCheck run_fem_check(const Compilation& compilation, const FemOptions& options, Progress* progress) {
+    const auto started = std::chrono::steady_clock::now();
+    const model::MagneticModel& model = compilation.model;
+    const solve::NominalModel& nominal = compilation.nominal;
+    const ir::Actuator& actuator = model.actuator;
+    if (!actuator.geometry)
+        throw SpecError(SourceLocation{actuator.spec_file, 0, 0},
+                        "`ambc fem` needs a `geometry:` block (rotor_radius, pole_width, slot_depth, back_iron, stack_length)");
+    FemCheck check;
+    check.spec = actuator.spec_basename;
+    check.name = actuator.name;
+    check.options = options;
+    check.section = cross_section(actuator);
+    check.iron = iron_permeability(actuator);
+    if (options.relative_permeability)
+        check.iron = {*options.relative_permeability, "set by the caller"};
+    const CrossSection& section = check.section;
+    std::vector<std::size_t> plane;
+    find_plane_dofs(model, section, check, plane);
+
+    const std::size_t n = model.pole_count, m = model.current_count;
+    // Bias: pole currents, then the independent currents that make them.
+    Eigen::VectorXd pole_bias(n);
+    const auto* base = compilation.linearization && !compilation.linearization->cases.empty() &&
+                               compilation.linearization->cases[0].feasible
+                           ? &compilation.linearization->cases[0]
+                           : nullptr;
+    if (base) {
+        pole_bias = base->K * base->W.col(0) * base->bias;
+        check.bias_source = fmt::format("the bias linearization's base case (c0 = {:.6g}, eq 28)", base->bias);
+    } else {
+        for (std::size_t k = 0; k < n; ++k) pole_bias(static_cast<Eigen::Index>(k)) = k % 2 == 0 ? 1.0 : -1.0;
+        check.bias_source = "no bias linearization in the spec: +-1 A alternating on the poles in spec order";
+    }
+    const Eigen::VectorXd bias = nominal.K.colPivHouseholderQr().solve(pole_bias);
+    if (bias.norm() == 0) throw SpecError(actuator.geometry->where, "`ambc fem`: the bias currents make no flux");
+
+    // Control: the least-norm current change with ∂F/∂Î ΔÎ along each plane dof.
+    Eigen::MatrixXd J(static_cast<Eigen::Index>(plane.size()), static_cast<Eigen::Index>(m));
+    for (std::size_t r = 0; r < plane.size(); ++r) J.row(static_cast<Eigen::Index>(r)) = 2 * (nominal.X[plane[r]] * bias).transpose();
+    const Eigen::MatrixXd J_pinv = J.completeOrthogonalDecomposition().pseudoInverse();
+    const double step = options.control * bias.norm();
+    std::vector<Eigen::VectorXd> control;
+    for (std::size_t r = 0; r < plane.size(); ++r) {
+        Eigen::VectorXd d = J_pinv.col(static_cast<Eigen::Index>(r));
+        if (d.norm() == 0) throw SpecError(actuator.geometry->where, "`ambc fem`: the bias gives no force gain along dof " + check.plane_dofs[r]);
+        control.push_back(d.normalized());
+    }
+
+    // The points: positions x currents.
+    struct Position { std::string label; std::vector<double> dofs; };
+    std::vector<Position> positions;
+    std::vector<double> nominal_dofs;
+    for (const auto& dof : actuator.dofs) nominal_dofs.push_back(solve::to_double(dof.nominal));
+    positions.push_back({"nominal", nominal_dofs});
+    std::vector<double> dof_step;
+    for (std::size_t r = 0; r < plane.size(); ++r) {
+        const double length = std::hypot(check.dof_directions[r][0], check.dof_directions[r][1]);
+        dof_step.push_back(options.displacement * section.gap / length);
+        for (int sign : {+1, -1}) {
+            Position p{fmt::format("{}{:+.3g}", check.plane_dofs[r], sign * dof_step[r]), nominal_dofs};
+            p.dofs[plane[r]] += sign * dof_step[r];
+            positions.push_back(p);
+        }
+    }
+    struct Currents { std::string label; Eigen::VectorXd value; };
+    std::vector<Currents> currents{{"bias", bias}};
+    for (std::size_t r = 0; r < plane.size(); ++r)
+        for (int sign : {+1, -1})
+            currents.push_back({fmt::format("bias {} control {}", sign > 0 ? "+" : "-", check.plane_dofs[r]),
+                                bias + sign * step * control[r]});
+    std::vector<std::pair<std::size_t, std::size_t>> grid;  // (position, currents)
+    if (options.small) grid = {{0, 0}, {0, 1}, {1, 0}};
+    else
+        for (std::size_t p = 0; p < positions.size(); ++p)
+            for (std::size_t c = 0; c < currents.size(); ++c) grid.emplace_back(p, c);
+
+    std::vector<OperatingPoint> fe_points;
+    for (const auto& [p, c] : grid) {
+        PointResult r;
+        r.position = positions[p].dofs;
+        r.currents.assign(currents[c].value.data(), currents[c].value.data() + m);
+        GiNaC::exmap at;
+        for (std::size_t j = 0; j < model.dof_count; ++j) at[model.position[j]] = r.position[j];
+        for (std::size_t i = 0; i < m; ++i) at[model.currents[i]] = r.currents[i];
+        double x = 0, y = 0;
+        for (std::size_t q = 0; q < plane.size(); ++q) {
+            const double delta = r.position[plane[q]] - nominal_dofs[plane[q]];
+            x += check.dof_directions[q][0] * delta;
+            y += check.dof_directions[q][1] * delta;
+        }
+        for (std::size_t q = 0; q < plane.size(); ++q) r.circuit_force.push_back(value_at(model.force[plane[q]], at));
+        for (std::size_t k = 0; k < n; ++k) r.circuit_flux_density.push_back(value_at(model.flux[k], at));
+        const Eigen::VectorXd pole_currents = nominal.K * currents[c].value;
+        r.point.label = positions[p].label + ", " + currents[c].label;
+        r.point.rotor_x = x;
+        r.point.rotor_y = y;
+        for (std::size_t k = 0; k < n; ++k)
+            r.point.ampere_turns.push_back(solve::to_double(actuator.poles[k].turns) * pole_currents(static_cast<Eigen::Index>(k)));
+        fe_points.push_back(r.point);
+        check.points.push_back(std::move(r));
+    }
+
+    TemporaryFolder work;
+    MeshOptions mesh{options.mesh};
+    std::vector<Solution> solutions;
+    {
+        ProgressStage stage(progress, check.spec, fmt::format("solving {} operating points with gmsh and GetDP", fe_points.size()));
+        solutions = solve_points(section, fe_points, mesh, check.iron.relative, work.path(), options.parallel, progress);
+    }
+    double solve_seconds = 0;
+    for (std::size_t k = 0; k < solutions.size(); ++k) {
+        auto& r = check.points[k];
+        r.fe = solutions[k];
+        solve_seconds += r.fe.seconds;
+        for (std::size_t q = 0; q < plane.size(); ++q)
+            r.fe_force.push_back(check.dof_directions[q][0] * r.fe.force_x + check.dof_directions[q][1] * r.fe.force_y);
+    }
+    check.seconds_per_solve = solve_seconds / static_cast<double>(solutions.size());
+
+    const auto index_of = [&](std::size_t p, std::size_t c) -> std::optional<std::size_t> {
+        for (std::size_t k = 0; k < grid.size(); ++k)
+            if (grid[k] == std::make_pair(p, c)) return k;
+        return std::nullopt;
+    };
+    for (std::size_t r = 0; r < plane.size(); ++r) {
+        const auto plus_c = index_of(0, 1 + 2 * r), minus_c = index_of(0, 2 + 2 * r);
+        if (plus_c && minus_c) {
+            Derivative d{check.plane_dofs[r]};
+            d.circuit = (check.points[*plus_c].circuit_force[r] - check.points[*minus_c].circuit_force[r]) / (2 * step);
+            d.fe = (check.points[*plus_c].fe_force[r] - check.points[*minus_c].fe_force[r]) / (2 * step);
+            d.circuit_exact = 2 * control[r].dot(nominal.X[plane[r]] * bias);
+            check.current_gain.push_back(d);
+        }
+        const auto plus_p = index_of(1 + 2 * r, 0), minus_p = index_of(2 + 2 * r, 0);
+        if (plus_p && minus_p) {
+            Derivative d{check.plane_dofs[r]};
+            d.circuit = (check.points[*plus_p].circuit_force[r] - check.points[*minus_p].circuit_force[r]) / (2 * dof_step[r]);
+            d.fe = (check.points[*plus_p].fe_force[r] - check.points[*minus_p].fe_force[r]) / (2 * dof_step[r]);
+            d.circuit_exact = bias.dot(nominal.dX[plane[r]][plane[r]] * bias);
+            check.position_stiffness.push_back(d);
+        }
+        // Energy: F_r at (nominal, bias + control r) against ∂W/∂q_r at those currents.
+        const auto centre = index_of(0, 1 + 2 * r), up = index_of(1 + 2 * r, 1 + 2 * r), down = index_of(2 + 2 * r, 1 + 2 * r);
+        if (centre && up && down) {
+            Derivative d{check.plane_dofs[r]};
+            d.fe = (check.points[*up].fe.energy - check.points[*down].fe.energy) / (2 * dof_step[r]);
+            d.circuit = check.points[*centre].fe_force[r];  // here: the Maxwell-stress force
+            d.circuit_exact = check.points[*centre].circuit_force[r];
+            check.energy_force.push_back(d);
+        }
+    }
+
+    if (options.convergence) {
+        const std::size_t k = grid.size() > 1 ? 1 : 0;
+        MeshOptions fine{options.mesh / 2};
+        Solution s;
+        {
+            ProgressStage stage(progress, check.spec, "solving one point again at half the mesh size");
+            s = solve_point(section, fe_points[k], fine, check.iron.relative, work.path() / "convergence");
+        }
+        const auto& coarse = check.points[k].fe;
+        check.convergence_point = fe_points[k].label;
+        check.convergence_change = std::hypot(s.force_x - coarse.force_x, s.force_y - coarse.force_y) /
+                                   std::hypot(coarse.force_x, coarse.force_y);
+        check.convergence_b_change =
+            std::abs(s.poles[0].mean_flux_density - coarse.poles[0].mean_flux_density) / std::abs(s.poles[0].mean_flux_density);
+        check.convergence_nodes = s.nodes;
+    }
+    check.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return check;
+}
+
+namespace {
+
+double ratio(double fe, double circuit) { return circuit != 0 ? fe / circuit : std::nan(""); }
+
+nlohmann::ordered_json derivatives_json(const std::vector<Derivative>& list, const char* circuit_key, const char* exact_key) {
+    auto a = nlohmann::ordered_json::array();
+    for (const auto& d : list)
+        a.push_back({{"dof", d.dof}, {circuit_key, d.circuit}, {"fe", d.fe}, {exact_key, d.circuit_exact},
+                     {"ratio", ratio(d.fe, d.circuit)}});
+    return a;
+}
+
+}  // namespace
+
+namespace {
+
+// The largest circuit force of any point: forces below 1e-9 of it are
+// round-off of a zero, and ratios of forces below 1e-3 of it mean nothing.
+double force_scale(const FemCheck& c) {
+    double scale = 0;
+    for (const auto& p : c.points)
+        for (double f : p.circuit_force) scale = std::max(scale, std::abs(f));
+    return scale;
+}
+
+}  // namespace
+
+nlohmann::ordered_json fem_json(const FemCheck& c) {
+    nlohmann::ordered_json j;
+    j["spec"] = c.spec;
+    j["name"] = c.name;
+    const auto& s = c.section;
+    j["geometry"] = {{"rotor_radius", s.rotor_radius}, {"bore_radius", s.bore_radius},  {"gap", s.gap},
+                     {"pole_width", s.pole_width},     {"slot_depth", s.slot_depth},    {"back_iron", s.back_iron},
+                     {"stack_length", s.stack_length}, {"shaft_radius", s.shaft_radius}, {"coil_side_width", s.coil_width},
+                     {"coil_side_area", s.coil_side_area()}};
+    j["iron_relative_permeability"] = c.iron.relative;
+    j["iron_relative_permeability_source"] = c.iron.source;
+    j["mesh"] = {{"size_in_gap", size_in_gap(s, MeshOptions{c.options.mesh})},
+                 {"size_in_gap_per_gap", c.options.mesh},
+                 {"size_elsewhere", size_far(s, MeshOptions{c.options.mesh})},
+                 {"nodes", c.points.empty() ? 0 : c.points.front().fe.nodes},
+                 {"triangles", c.points.empty() ? 0 : c.points.front().fe.triangles}};
+    j["force_method"] = "Maxwell stress tensor integrated over an air band in the gap (Arkkio), 0.25 g0 to 0.75 g0 from the rotor";
+    j["bias"] = c.bias_source;
+    j["plane_dofs"] = c.plane_dofs;
+    auto points = nlohmann::ordered_json::array();
+    for (const auto& p : c.points) {
+        nlohmann::ordered_json o;
+        o["label"] = p.point.label;
+        o["currents"] = p.currents;
+        o["position"] = p.position;
+        o["rotor_centre"] = {p.point.rotor_x, p.point.rotor_y};
+        o["ampere_turns"] = p.point.ampere_turns;
+        o["force_circuit"] = p.circuit_force;
+        o["force_fe"] = p.fe_force;
+        double nc = 0, nf = 0;
+        for (std::size_t k = 0; k < p.circuit_force.size(); ++k) {
+            nc += p.circuit_force[k] * p.circuit_force[k];
+            nf += p.fe_force[k] * p.fe_force[k];
+        }
+        o["force_ratio"] = std::sqrt(nc) > 1e-3 * force_scale(c) ? nlohmann::ordered_json(ratio(std::sqrt(nf), std::sqrt(nc)))
+                                                                 : nlohmann::ordered_json(nullptr);
+        o["flux_density_circuit"] = p.circuit_flux_density;
+        std::vector<double> mean, centre;
+        for (const auto& f : p.fe.poles) {
+            mean.push_back(f.mean_flux_density);
+            centre.push_back(f.centre_flux_density);
+        }
+        o["flux_density_fe_mean"] = mean;
+        o["flux_density_fe_centre"] = centre;
+        o["energy_fe"] = p.fe.energy;
+        o["nodes"] = p.fe.nodes;
+        o["seconds"] = p.fe.seconds;
+        points.push_back(o);
+    }
+    j["points"] = points;
+    j["current_gain"] = derivatives_json(c.current_gain, "circuit", "circuit_exact");
+    j["position_stiffness"] = derivatives_json(c.position_stiffness, "circuit", "circuit_exact");
+    auto energy = nlohmann::ordered_json::array();
+    for (const auto& d : c.energy_force)
+        energy.push_back({{"dof", d.dof}, {"force_fe_stress", d.circuit}, {"force_fe_energy", d.fe},
+                          {"force_circuit", d.circuit_exact}});
+    j["energy_check"] = energy;
+    if (c.options.convergence)
+        j["convergence"] = {{"point", c.convergence_point}, {"size_in_gap_per_gap", c.options.mesh / 2},
+                            {"nodes", c.convergence_nodes}, {"force_change", c.convergence_change},
+                            {"pole1_flux_density_change", c.convergence_b_change}};
+    j["seconds_total"] = c.seconds;
+    j["seconds_per_solve"] = c.seconds_per_solve;
+    return j;
+}
+
+std::string fem_table(const FemCheck& c) {
+    const double scale = force_scale(c);
+    std::string out = fmt::format("{}: finite-element check of the circuit model ({} poles, mu_r = {:g}: {})\n", c.spec,
+                                  c.section.pole_angles.size(), c.iron.relative, c.iron.source);
+    out += fmt::format("  rotor radius {:g} m, bore {:g} m (g0 = {:g} m), pole width {:g} m, stack {:g} m\n",
+                       c.section.rotor_radius, c.section.bore_radius, c.section.gap, c.section.pole_width,
+                       c.section.stack_length);
+    out += fmt::format("  mesh: {:g} g0 in the gap, {} nodes; bias: {}\n", c.options.mesh,
+                       c.points.empty() ? 0 : c.points.front().fe.nodes, c.bias_source);
+    out += fmt::format("  {:>3}  {:<34} {:>30}  ", "#", "point", "currents [A]");
+    for (const auto& d : c.plane_dofs) out += fmt::format("{:>11} {:>11}  ", "F" + d + " circ", "F" + d + " FE");
+    out += fmt::format("{:>11}\n", "|F| FE/circ");
+    for (std::size_t k = 0; k < c.points.size(); ++k) {
+        const auto& p = c.points[k];
+        std::string currents;
+        for (std::size_t i = 0; i < p.currents.size() && i < 6; ++i) currents += fmt::format("{}{:.3g}", i ? " " : "", p.currents[i]);
+        if (p.currents.size() > 6) currents += " ...";
+        out += fmt::format("  {:>3}  {:<34} {:>30}  ", k + 1, p.point.label, currents);
+        double nc = 0, nf = 0;
+        for (std::size_t q = 0; q < p.circuit_force.size(); ++q) {
+            out += fmt::format("{:>11.4g} {:>11.4g}  ", std::abs(p.circuit_force[q]) < 1e-9 * scale ? 0.0 : p.circuit_force[q],
+                               p.fe_force[q]);
+            nc += p.circuit_force[q] * p.circuit_force[q];
+            nf += p.fe_force[q] * p.fe_force[q];
+        }
+        if (std::sqrt(nc) > 1e-3 * scale) out += fmt::format("{:>11.4f}\n", ratio(std::sqrt(nf), std::sqrt(nc)));
+        else out += fmt::format("{:>11}\n", "-");
+    }
+    if (!c.points.empty()) {
+        const auto& p = c.points.front();
+        out += "  gap flux density at point 1 [T], circuit / FE mean over the face / FE at its centre:\n";
+        for (std::size_t k = 0; k < p.circuit_flux_density.size(); ++k)
+            out += fmt::format("    pole {}: {:.4f} / {:.4f} / {:.4f}\n", c.section.pole_numbers[k], p.circuit_flux_density[k],
+                               p.fe.poles[k].mean_flux_density, p.fe.poles[k].centre_flux_density);
+    }
+    for (const auto& d : c.current_gain)
+        out += fmt::format("  K_i along {} [N/A]: circuit {:.5g}, FE {:.5g}, FE/circuit {:.4f}\n", d.dof, d.circuit, d.fe,
+                           ratio(d.fe, d.circuit));
+    for (const auto& d : c.position_stiffness)
+        out += fmt::format("  K_x along {} [N/m]: circuit {:.5g} (exact {:.5g}), FE {:.5g}, FE/circuit {:.4f}\n", d.dof,
+                           d.circuit, d.circuit_exact, d.fe, ratio(d.fe, d.circuit));
+    for (const auto& d : c.energy_force)
+        out += fmt::format("  energy check along {}: Maxwell stress {:.5g} N, dW/d{} at constant current {:.5g} N\n", d.dof,
+                           d.circuit, d.dof, d.fe);
+    if (c.options.convergence)
+        out += fmt::format("  mesh convergence at '{}': {:g} g0 in the gap ({} nodes) changes |F| by {:.3g} % and pole {}'s "
+                           "mean B by {:.3g} %\n",
+                           c.convergence_point, c.options.mesh / 2, c.convergence_nodes, 100 * c.convergence_change,
+                           c.section.pole_numbers.front(), 100 * c.convergence_b_change);
+    out += fmt::format("  {} solves, {:.2f} s each (mesh and solve), {:.1f} s in all\n", c.points.size(), c.seconds_per_solve,
+                       c.seconds);
+    return out;
+}
+
+emit::Plot fem_plot(const FemCheck& c) {
+    emit::Plot plot;
+    plot.title = c.spec + ": force on the rotor, circuit model and finite elements";
+    plot.x_label = "operating point";
+    plot.x_unit = "";
+    plot.y_label = "force";
+    plot.y_unit = "N";
+    for (std::size_t q = 0; q < c.plane_dofs.size(); ++q) {
+        emit::PlotSeries circuit{"F" + c.plane_dofs[q] + " circuit", {}, "N"}, fe{"F" + c.plane_dofs[q] + " FE", {}, "N"};
+        for (std::size_t k = 0; k < c.points.size(); ++k) {
+            circuit.points.emplace_back(static_cast<double>(k + 1), c.points[k].circuit_force[q]);
+            fe.points.emplace_back(static_cast<double>(k + 1), c.points[k].fe_force[q]);
+        }
+        plot.series.push_back(circuit);
+        plot.series.push_back(fe);
+    }
+    return plot;
+}
+
+}  // namespace ambc::fem

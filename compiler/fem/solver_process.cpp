@@ -1,0 +1,209 @@
+#include "fem/solver_process.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+extern char** environ;
+
+namespace ambc::fem {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string tail_of(const fs::path& file, std::size_t lines) {
+    std::ifstream in(file);
+    std::vector<std::string> all;
+    for (std::string line; std::getline(in, line);) all.push_back(line);
+    std::string out;
+    for (std::size_t k = all.size() > lines ? all.size() - lines : 0; k < all.size(); ++k) out += "\n  " + all[k];
+    return out;
+}
+
+std::string read_text(const fs::path& file) {
+    std::ifstream in(file);
+    if (!in) throw std::runtime_error("GetDP wrote no " + file.filename().string() + " in " + file.parent_path().string());
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// GetDP's Table format: each line is its coordinates and header numbers,
+// then the value's components; `components` of them are at the end.
+std::vector<std::vector<double>> table_rows(const std::string& text, std::size_t components) {
+    std::vector<std::vector<double>> rows;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) {
+        std::istringstream fields(line);
+        std::vector<double> numbers;
+        for (double v; fields >> v;) numbers.push_back(v);
+        if (numbers.empty()) continue;
+        if (numbers.size() < components) throw std::runtime_error("GetDP output line with too few numbers: " + line);
+        rows.emplace_back(numbers.end() - static_cast<std::ptrdiff_t>(components), numbers.end());
+    }
+    return rows;
+}
+
+// $Nodes / $Elements counts of a version 2.2 mesh; triangles are type 2.
+void count_mesh(const fs::path& msh, std::size_t& nodes, std::size_t& triangles) {
+    std::ifstream in(msh);
+    std::string line;
+    nodes = triangles = 0;
+    while (std::getline(in, line)) {
+        if (line == "$Nodes") {
+            in >> nodes;
+        } else if (line == "$Elements") {
+            std::size_t count = 0;
+            in >> count;
+            std::getline(in, line);
+            for (std::size_t k = 0; k < count && std::getline(in, line); ++k) {
+                std::istringstream fields(line);
+                std::size_t number = 0, type = 0;
+                fields >> number >> type;
+                if (type == 2) ++triangles;
+            }
+        }
+    }
+}
+
+}  // namespace
+
+void run_tool(const std::vector<std::string>& argv, const fs::path& dir, const std::string& log) {
+    const fs::path log_path = dir / (log + ".log");
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
+    posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    pid_t pid = 0;
+    const int spawned = posix_spawnp(&pid, argv[0].c_str(), &actions, nullptr, args.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (spawned == ENOENT)
+        throw std::runtime_error(fmt::format("{} is not installed (not found on PATH); `ambc fem` needs gmsh and getdp "
+                                             "(Debian packages gmsh and getdp, scripts/install-deps.sh)",
+                                             argv[0]));
+    if (spawned != 0) throw std::runtime_error(fmt::format("cannot run {}: {}", argv[0], std::strerror(spawned)));
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR) throw std::runtime_error(fmt::format("waiting for {}: {}", argv[0], std::strerror(errno)));
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    // gmsh exits 0 after some errors (an Error() in the .geo prints and goes on): its log says so.
+    bool logged_error = false;
+    {
+        std::ifstream in(log_path);
+        for (std::string line; std::getline(in, line);)
+            if (line.rfind("Error", 0) == 0 || line.find("] Error") != std::string::npos) logged_error = true;
+    }
+    if (!ok || logged_error) {
+        const std::string how = WIFEXITED(status)   ? fmt::format("exit status {}", WEXITSTATUS(status))
+                                : WIFSIGNALED(status) ? fmt::format("signal {}", WTERMSIG(status))
+                                                      : std::string("an unknown status");
+        throw std::runtime_error(fmt::format("{} failed ({}{}) in {}; the end of its output:{}", argv[0], how,
+                                             ok ? ", with errors in its log" : "", dir.string(),
+                                             tail_of(log_path, 12)));
+    }
+}
+
+Solution solve_point(const CrossSection& section, const OperatingPoint& point, const MeshOptions& mesh,
+                     double relative_permeability, const fs::path& dir) {
+    const auto start = std::chrono::steady_clock::now();
+    fs::create_directories(dir);
+    std::ofstream(dir / "model.geo") << geo_file(section, point, mesh);
+    std::ofstream(dir / "model.pro") << pro_file(section, point, relative_permeability);
+    // GetDP 3.2 reads meshes of format 2.2, not gmsh 4.8's default 4.1.
+    run_tool({"gmsh", "-2", "-format", "msh22", "-v", "4", "model.geo", "-o", "model.msh"}, dir, "gmsh");
+    run_tool({"getdp", "model.pro", "-msh", "model.msh", "-solve", "Magnetostatics", "-pos", "Results", "-v", "3"}, dir,
+             "getdp");
+    Solution s;
+    const auto globals = table_rows(read_text(dir / "force.txt"), 1);
+    if (globals.size() != 3) throw std::runtime_error("GetDP's force.txt in " + dir.string() + " has not 3 lines");
+    s.force_x = globals[0][0];
+    s.force_y = globals[1][0];
+    s.energy = globals[2][0];
+    // az at the + edge, az at the - edge, then B (3 components), per pole.
+    const std::string text = read_text(dir / "poles.txt");
+    std::istringstream in(text);
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);)
+        if (line.find_first_not_of(" \t\r") != std::string::npos) lines.push_back(line);
+    const std::size_t n = section.pole_angles.size();
+    if (lines.size() != 3 * n) throw std::runtime_error("GetDP's poles.txt in " + dir.string() + " has not 3 lines per pole");
+    for (std::size_t k = 0; k < n; ++k) {
+        const double plus = table_rows(lines[3 * k], 1)[0][0];
+        const double minus = table_rows(lines[3 * k + 1], 1)[0][0];
+        const auto b = table_rows(lines[3 * k + 2], 3)[0];
+        const PoleProbe probe = pole_probe(section, k);
+        PoleField f;
+        f.flux_per_metre = plus - minus;
+        f.mean_flux_density = f.flux_per_metre / section.pole_width;
+        f.centre_flux_density = b[0] * probe.ux + b[1] * probe.uy;
+        s.poles.push_back(f);
+    }
+    count_mesh(dir / "model.msh", s.nodes, s.triangles);
+    s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return s;
+}
+
+std::vector<Solution> solve_points(const CrossSection& section, const std::vector<OperatingPoint>& points,
+                                   const MeshOptions& mesh, double relative_permeability, const fs::path& dir,
+                                   unsigned parallel, Progress* progress) {
+    std::vector<Solution> solutions(points.size());
+    std::vector<std::exception_ptr> failures(points.size());
+    std::atomic<std::size_t> next{0}, done{0};
+    std::mutex progress_mutex;
+    const auto work = [&] {
+        for (std::size_t k; (k = next++) < points.size();) {
+            try {
+                solutions[k] = solve_point(section, points[k], mesh, relative_permeability, dir / fmt::format("point{}", k + 1));
+            } catch (...) {
+                failures[k] = std::current_exception();
+                next = points.size();  // no new work after a failure
+            }
+            const std::size_t finished = ++done;
+            std::lock_guard<std::mutex> lock(progress_mutex);
+            if (progress) progress->advance(finished, points.size());
+        }
+    };
+    std::vector<std::thread> workers;
+    for (unsigned t = 1; t < std::max(1u, parallel); ++t) workers.emplace_back(work);
+    work();
+    for (auto& w : workers) w.join();
+    for (const auto& f : failures)
+        if (f) std::rethrow_exception(f);
+    return solutions;
+}
+
+TemporaryFolder::TemporaryFolder() {
+    std::string pattern = (fs::temp_directory_path() / "ambc-fem-XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr)
+        throw std::runtime_error(fmt::format("cannot create a temporary folder {}: {}", pattern, std::strerror(errno)));
+    path_ = pattern;
+}
+
+TemporaryFolder::~TemporaryFolder() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+}
+
+}  // namespace ambc::fem

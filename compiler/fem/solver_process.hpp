@@ -1,0 +1,56 @@
+// gmsh and GetDP as child processes: one operating point meshed and solved in
+// a folder of its own, and a batch of points two at a time.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "fem/cross_section.hpp"
+#include "progress.hpp"
+
+namespace ambc::fem {
+
+// Runs argv[0] (looked up on PATH) with argv in `dir`, no shell in between;
+// its stdout and stderr go to dir/<log>.log. Throws std::runtime_error naming
+// the tool, its exit status and the tail of its output when it fails, and
+// saying so when it is not installed.
+void run_tool(const std::vector<std::string>& argv, const std::filesystem::path& dir, const std::string& log);
+
+struct PoleField {
+    double flux_per_metre = 0;  // Wb/m through the face at mid-gap, out of the rotor
+    double mean_flux_density = 0;  // that over the pole width [T]
+    double centre_flux_density = 0;  // outward B at the face's centre, mid-gap [T]
+};
+
+struct Solution {
+    double force_x = 0, force_y = 0;  // on the rotor [N], Maxwell stress (Arkkio's band)
+    double energy = 0;                // magnetic energy of the whole model [J]
+    std::vector<PoleField> poles;
+    std::size_t nodes = 0, triangles = 0;
+    double seconds = 0;  // wall time of mesh + solve
+};
+
+Solution solve_point(const CrossSection& section, const OperatingPoint& point, const MeshOptions& mesh,
+                     double relative_permeability, const std::filesystem::path& dir);
+
+// Every point, `parallel` at a time, each in dir/point<k>/; `progress` (may be
+// null) hears how many are done.
+std::vector<Solution> solve_points(const CrossSection& section, const std::vector<OperatingPoint>& points,
+                                   const MeshOptions& mesh, double relative_permeability,
+                                   const std::filesystem::path& dir, unsigned parallel, Progress* progress);
+
+// A fresh folder under the system's temporary directory, removed when this dies.
+class TemporaryFolder {
+public:
+    TemporaryFolder();
+    ~TemporaryFolder();
+    TemporaryFolder(const TemporaryFolder&) = delete;
+    TemporaryFolder& operator=(const TemporaryFolder&) = delete;
+    [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+
+private:
+    std::filesystem::path path_;
+};
+
+}  // namespace ambc::fem
