@@ -16,7 +16,8 @@ namespace {
 
 using kainjow::mustache::data;
 
-std::string number(double v) { return fmt::format("{:.17g}", v); }
+// Shortest text that reads back as the same double.
+std::string number(double v) { return fmt::format("{}", v); }
 
 std::string tag_list(std::size_t count, int first, int step) {
     std::string s;
@@ -35,7 +36,7 @@ CrossSection cross_section(const ir::Actuator& actuator) {
     s.spec = actuator.spec_basename;
     s.rotor_radius = solve::to_double(g.rotor_radius);
     s.bore_radius = solve::to_double(g.bore_radius);
-    s.gap = s.bore_radius - s.rotor_radius;
+    s.gap = solve::to_double(g.bore_radius - g.rotor_radius);
     s.pole_width = solve::to_double(g.pole_width);
     s.slot_depth = solve::to_double(g.slot_depth);
     s.back_iron = solve::to_double(g.back_iron);
