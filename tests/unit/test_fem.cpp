@@ -1,0 +1,142 @@
+// The finite-element check (compiler/fem/): one small case solved by gmsh and
+// GetDP, held against the circuit model where the circuit is exact, and
+// against physics where it is not.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "fem/fem_check.hpp"
+#include "frontend/spec_reader.hpp"
+#include "pipeline.hpp"
+
+namespace ambc {
+namespace {
+
+// radial8_fem's numbers (specs/radial8_fem.yaml) without B_sat, so the bias
+// is the stated default: +-1 A alternating (NSNS), 200 turns.
+const char* const spec = R"(name: fem_case
+parameters: {g0: 1.0e-3, A: 4.91e-4, N: 200, L: 24.55e-3}
+dofs: [x, y]
+poles:
+  - ring: {count: 8, first_angle: 0, gap: g0 - x*cos(theta) - y*sin(theta), area: A, turns: N}
+geometry:
+  rotor_radius: 40e-3
+  shaft_radius: 20e-3
+  pole_width: A/L
+  slot_depth: 25e-3
+  back_iron: 20e-3
+  stack_length: L
+)";
+
+class FemCheckTest : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        const auto actuator = spec::read_spec_text(spec, "fem_case.yaml");
+        compilation_ = new Compilation(compile_actuator(actuator));
+        fem::FemOptions options;
+        options.mesh = 0.5;  // coarse: this is a test of the pipeline and the physics, not of convergence
+        options.small = true;
+        options.convergence = false;
+        options.relative_permeability = 1e5;  // near-ideal iron: the circuit's own assumption
+        check_ = new fem::FemCheck(fem::run_fem_check(*compilation_, options));
+    }
+    static void TearDownTestSuite() {
+        delete check_;
+        delete compilation_;
+    }
+    static Compilation* compilation_;
+    static fem::FemCheck* check_;
+};
+Compilation* FemCheckTest::compilation_ = nullptr;
+fem::FemCheck* FemCheckTest::check_ = nullptr;
+
+TEST_F(FemCheckTest, PointsAreTheSmallSet) {
+    ASSERT_EQ(check_->points.size(), 3u);
+    EXPECT_EQ(check_->plane_dofs, (std::vector<std::string>{"x", "y"}));
+    EXPECT_GT(check_->points[0].fe.nodes, 1000u);
+}
+
+// Under a face the gap field is nearly uniform and, with iron of mu_r = 1e5,
+// B = mu0 (N I - u)/g0 as the circuit says (eq 9): 1 A NSNS on 200 turns
+// gives 0.2513 T. (Measured: 0.993 of it at the face's centre, 1.004 as the
+// mean over the face at mid-gap, where the corners crowd the flux.)
+TEST_F(FemCheckTest, GapFluxDensityAtFaceCentreIsTheCircuits) {
+    const auto& p = check_->points[0];
+    for (std::size_t k = 0; k < p.circuit_flux_density.size(); ++k) {
+        EXPECT_NEAR(std::abs(p.circuit_flux_density[k]), 4e-7 * M_PI * 200 / 1e-3, 1e-6) << "pole " << k + 1;
+        EXPECT_NEAR(p.fe.poles[k].centre_flux_density / p.circuit_flux_density[k], 1.0, 0.03) << "pole " << k + 1;
+        EXPECT_NEAR(p.fe.poles[k].mean_flux_density / p.circuit_flux_density[k], 1.0, 0.03) << "pole " << k + 1;
+    }
+}
+
+// A symmetric bias at the centre: no net force, in the circuit exactly and in
+// FE to the mesh's asymmetry, against one pole's pull B^2 A/(2 mu0) = 12.3 N.
+TEST_F(FemCheckTest, NoForceAtCentreWithSymmetricBias) {
+    const auto& p = check_->points[0];
+    const double pole_pull = std::pow(4e-7 * M_PI * 200 / 1e-3, 2) * 4.91e-4 / (2 * 4e-7 * M_PI);
+    EXPECT_NEAR(p.circuit_force[0], 0.0, 1e-9);
+    EXPECT_LT(std::hypot(p.fe.force_x, p.fe.force_y), 0.01 * pole_pull);
+}
+
+// A control current along x pulls along x in both models, the FE force a
+// little below the ideal circuit's (fringing and iron reluctance), and the
+// displaced rotor is pulled further out (negative stiffness) in both.
+TEST_F(FemCheckTest, ControlAndDisplacementForcesAgreeInSignAndSize) {
+    const auto& control = check_->points[1];
+    EXPECT_GT(control.circuit_force[0], 1.0);
+    EXPECT_NEAR(control.fe_force[0] / control.circuit_force[0], 1.0, 0.1);
+    EXPECT_LT(std::abs(control.fe_force[1]), 0.02 * std::abs(control.fe_force[0]));
+    const auto& displaced = check_->points[2];
+    EXPECT_GT(displaced.position[0], 0.0);
+    EXPECT_GT(displaced.circuit_force[0], 0.0);
+    EXPECT_GT(displaced.fe_force[0], 0.0);
+    EXPECT_NEAR(displaced.fe_force[0] / displaced.circuit_force[0], 1.0, 0.15);
+}
+
+TEST(FemCheck, RefusesASpecWithoutGeometry) {
+    const auto actuator = spec::read_spec_text(R"(name: plain
+dofs: [x, y]
+poles:
+  - ring: {count: 4, first_angle: 0, gap: 1.0e-3 - x*cos(theta) - y*sin(theta), area: 4.0e-4, turns: 100}
+)", "plain.yaml");
+    const auto compilation = compile_actuator(actuator);
+    EXPECT_THROW(fem::run_fem_check(compilation, fem::FemOptions{}), SpecError);
+}
+
+TEST(FemCheck, RefusesATiltDof) {
+    const auto actuator = spec::read_spec_text(R"(name: tilt
+dofs: [x, {name: a, kind: rotation}]
+poles:
+  - {angle: 0, gap: 1.0e-3 - x - 0.05*a, area: 4.0e-4, turns: 100}
+  - {angle: pi, gap: 1.0e-3 + x + 0.05*a, area: 4.0e-4, turns: 100}
+  - {angle: pi/2, gap: 1.0e-3 - 0.05*a, area: 4.0e-4, turns: 100}
+  - {angle: -pi/2, gap: 1.0e-3 + 0.05*a, area: 4.0e-4, turns: 100}
+geometry: {rotor_radius: 40e-3, pole_width: 20e-3, slot_depth: 25e-3, back_iron: 20e-3, stack_length: 20e-3}
+)", "tilt.yaml");
+    const auto compilation = compile_actuator(actuator);
+    try {
+        fem::run_fem_check(compilation, fem::FemOptions{});
+        ADD_FAILURE() << "accepted a tilt dof";
+    } catch (const SpecError& e) {
+        EXPECT_NE(std::string(e.what()).find("dof 'a'"), std::string::npos) << e.what();
+    }
+}
+
+// The warning when the cross-section's face is not the circuit's pole area.
+TEST(FemCheck, WarnsWhenPoleAreaDiffersFromTheCrossSection) {
+    const auto actuator = spec::read_spec_text(R"(name: warn
+dofs: [x]
+poles:
+  - {angle: 0, gap: 1.0e-3 - x, area: 4.0e-4, turns: 100}
+  - {angle: pi, gap: 1.0e-3 + x, area: 4.0e-4, turns: 100}
+geometry: {rotor_radius: 40e-3, pole_width: 20e-3, slot_depth: 25e-3, back_iron: 20e-3, stack_length: 25e-3}
+)", "warn.yaml");
+    ASSERT_EQ(actuator.warnings.size(), 2u);
+    EXPECT_NE(actuator.warnings[0].message.find("0.0005 m^2 differs from pole 1's area 0.0004 m^2"), std::string::npos)
+        << actuator.warnings[0].message;
+    ASSERT_TRUE(actuator.geometry);
+}
+
+}  // namespace
+}  // namespace ambc
