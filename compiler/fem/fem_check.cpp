@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <sstream>
 #include <cmath>
 #include <stdexcept>
 
@@ -54,11 +55,176 @@ void find_plane_dofs(const model::MagneticModel& model, const CrossSection& sect
 }  // namespace
 
 IronPermeability iron_permeability(const ir::Actuator& actuator) {
-    static_cast<void>(actuator);
-    // Until iron.permeability exists in the spec (issue 16, the circuit half),
-    // one fixed value.
-    return {1000.0, "a fixed placeholder until the spec gives iron.permeability"};
+    if (actuator.iron.permeability) return {solve::to_double(*actuator.iron.permeability), "iron.permeability"};
+    return {default_relative_permeability,
+            "the spec gives no iron.permeability (its circuit has ideal iron); the FE model takes this high default"};
 }
+
+namespace {
+
+// Exact rational for a double, so the re-derived model stays exact (a
+// floating-point literal stops GiNaC's exact simplification).
+ex exact(double v) { return GiNaC::numeric(static_cast<long>(std::llround(v * 1e9)), 1000000000L); }
+
+// Each pole's iron in series with its gap, as model/pole_path.hpp lumps it:
+// its leg, half the back-iron arc to each neighbour and half the journal's,
+// each scaled from its own cross-section to the pole's area.
+double iron_path_length(const CrossSection& s) {
+    const double n = static_cast<double>(s.pole_angles.size());
+    const double pole_area = s.pole_width * s.stack_length;
+    const double yoke_mid = s.bore_radius + s.slot_depth + s.back_iron / 2;
+    const double journal_depth = s.rotor_radius - s.shaft_radius;
+    const double journal_mid = s.rotor_radius - journal_depth / 2;
+    const double arc = 2 * M_PI / n;  // between neighbours, on average
+    return s.slot_depth + arc / 2 * yoke_mid * pole_area / (s.back_iron * s.stack_length) +
+           arc / 2 * journal_mid * pole_area / (journal_depth * s.stack_length);
+}
+
+struct FitPoint {
+    std::vector<double> circuit;  // per plane dof
+};
+
+std::vector<FitPoint> circuit_forces(const ir::Actuator& actuator, const std::vector<std::size_t>& plane,
+                                     const std::vector<PointResult>& points) {
+    const model::MagneticModel m = model::derive(actuator);
+    std::vector<FitPoint> out;
+    for (const auto& p : points) {
+        GiNaC::exmap at;
+        for (std::size_t j = 0; j < m.dof_count; ++j) at[m.position[j]] = p.position[j];
+        for (std::size_t i = 0; i < m.current_count; ++i) at[m.currents[i]] = p.currents[i];
+        FitPoint f;
+        for (std::size_t q : plane) f.circuit.push_back(value_at(m.force[q], at));
+        out.push_back(f);
+    }
+    return out;
+}
+
+double relative_rms(const std::vector<FitPoint>& circuit, const std::vector<PointResult>& points) {
+    double error = 0, norm = 0;
+    for (std::size_t k = 0; k < points.size(); ++k)
+        for (std::size_t q = 0; q < points[k].fe_force.size(); ++q) {
+            error += std::pow(circuit[k].circuit[q] - points[k].fe_force[q], 2);
+            norm += std::pow(points[k].fe_force[q], 2);
+        }
+    return std::sqrt(error / norm);
+}
+
+// Largest | |F_circ| / |F_FE| - 1 | over the points whose force is not a zero's round-off.
+double worst_ratio(const std::vector<FitPoint>& circuit, const std::vector<PointResult>& points) {
+    double scale = 0;
+    for (const auto& p : points) scale = std::max(scale, std::hypot(p.fe.force_x, p.fe.force_y));
+    double worst = 0;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+        double c = 0, f = 0;
+        for (std::size_t q = 0; q < points[k].fe_force.size(); ++q) {
+            c += circuit[k].circuit[q] * circuit[k].circuit[q];
+            f += points[k].fe_force[q] * points[k].fe_force[q];
+        }
+        if (std::sqrt(f) < 0.05 * scale) continue;
+        worst = std::max(worst, std::abs(std::sqrt(c / f) - 1));
+    }
+    return worst;
+}
+
+CircuitFit fit_circuit(const FemCheck& check, const ir::Actuator& spec_actuator, const std::vector<std::size_t>& plane,
+                       const std::vector<FitPoint>& before) {
+    CircuitFit fit;
+    const CrossSection& s = check.section;
+    ir::Actuator base = spec_actuator;
+    if (!base.iron.permeability) {
+        fit.iron_added = true;
+        fit.path_length = iron_path_length(s);
+        base.iron.permeability = exact(check.iron.relative);
+        base.iron.path_lengths.assign(base.poles.size(), exact(fit.path_length));
+        base.iron.path_areas.clear();
+        for (const auto& pole : base.poles) base.iron.path_areas.push_back(pole.area);
+    }
+    const auto with_factor = [&](double k) {
+        ir::Actuator a = base;
+        ir::Fringing f;
+        f.factor = exact(k);
+        f.widths.assign(a.poles.size(), a.geometry->pole_width);
+        f.lengths.assign(a.poles.size(), a.geometry->stack_length);
+        f.where = a.geometry->where;
+        a.fringing = f;
+        ++fit.models_derived;
+        return circuit_forces(a, plane, check.points);
+    };
+    // Golden section on [0, 3]: the error is unimodal in k (the effective face grows monotonically with it).
+    const double phi = (std::sqrt(5.0) - 1) / 2;
+    double lo = 0, hi = 3;
+    double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo);
+    double f1 = relative_rms(with_factor(x1), check.points), f2 = relative_rms(with_factor(x2), check.points);
+    while (hi - lo > 2e-3) {
+        if (f1 < f2) {
+            hi = x2; x2 = x1; f2 = f1; x1 = hi - phi * (hi - lo); f1 = relative_rms(with_factor(x1), check.points);
+        } else {
+            lo = x1; x1 = x2; f1 = f2; x2 = lo + phi * (hi - lo); f2 = relative_rms(with_factor(x2), check.points);
+        }
+    }
+    fit.factor = std::round((lo + hi) / 2 * 1000) / 1000;
+    // At k = 0 the fit's interval ends. With A_eff = A(1 + k g/w)(1 + k g/l)
+    // the force at given ampere-turns goes as A_eff - g dA_eff/dg =
+    // A(1 - k^2 g^2/(w l)): fringing of this form never raises the force, so an
+    // FE force above the circuit's leaves the best k at 0.
+    if (fit.factor <= 2e-3) {
+        fit.factor = 0;
+        fit.at_bound = true;
+    }
+    fit.rms_iron_only = fit.iron_added ? relative_rms(with_factor(0), check.points) : relative_rms(before, check.points);
+    const auto after = with_factor(fit.factor);
+    fit.rms_before = relative_rms(before, check.points);
+    fit.rms_after = relative_rms(after, check.points);
+    fit.worst_before = worst_ratio(before, check.points);
+    fit.worst_after = worst_ratio(after, check.points);
+    // K_i and K_x of the fitted model, by the same stencils as before.
+    const auto find = [&](const std::string& label) -> std::optional<std::size_t> {
+        for (std::size_t k = 0; k < check.points.size(); ++k)
+            if (check.points[k].point.label == label) return k;
+        return std::nullopt;
+    };
+    for (std::size_t r = 0; r < check.plane_dofs.size(); ++r) {
+        const std::string& dof = check.plane_dofs[r];
+        const auto plus = find("nominal, bias + control " + dof), minus = find("nominal, bias - control " + dof);
+        for (const auto& d0 : check.current_gain)
+            if (d0.dof == dof && plus && minus) {
+                Derivative d = d0;
+                d.circuit = d0.circuit * (after[*plus].circuit[r] - after[*minus].circuit[r]) /
+                            (before[*plus].circuit[r] - before[*minus].circuit[r]);
+                d.circuit_exact = d.circuit;
+                fit.current_gain.push_back(d);
+            }
+        for (const auto& d0 : check.position_stiffness)
+            if (d0.dof == dof) {
+                std::optional<std::size_t> up, down;
+                for (std::size_t k = 0; k < check.points.size(); ++k) {
+                    const auto& label = check.points[k].point.label;
+                    if (label.rfind(dof + "+", 0) == 0 && label.find(", bias") != std::string::npos &&
+                        label.size() == label.find(", bias") + 6)
+                        up = k;
+                    if (label.rfind(dof + "-", 0) == 0 && label.find(", bias") != std::string::npos &&
+                        label.size() == label.find(", bias") + 6)
+                        down = k;
+                }
+                if (!up || !down) continue;
+                Derivative d = d0;
+                d.circuit = d0.circuit * (after[*up].circuit[r] - after[*down].circuit[r]) /
+                            (before[*up].circuit[r] - before[*down].circuit[r]);
+                d.circuit_exact = d.circuit;
+                fit.position_stiffness.push_back(d);
+            }
+    }
+    std::string snippet;
+    if (fit.iron_added)
+        snippet += fmt::format("iron:\n  permeability: {}   # the FE model's\n  path_length: {:.4g}   # leg + half the "
+                               "back-iron and journal arcs, at the pole's area [m]\n",
+                               check.iron.relative, fit.path_length);
+    snippet += fmt::format("fringing: {{factor: {}, width: {}, length: {}}}\n", fit.factor, s.pole_width, s.stack_length);
+    fit.snippet = snippet;
+    return fit;
+}
+
+}  // namespace
 
 FemCheck run_fem_check(const Compilation& compilation, const FemOptions& options, Progress* progress) {
     const auto started = std::chrono::steady_clock::now();
@@ -213,6 +379,13 @@ FemCheck run_fem_check(const Compilation& compilation, const FemOptions& options
         }
     }
 
+    if (options.fit && !options.small) {
+        ProgressStage stage(progress, check.spec, "fitting the circuit's fringing factor to the FE forces");
+        std::vector<FitPoint> before;
+        for (const auto& p : check.points) before.push_back(FitPoint{p.circuit_force});
+        check.fit = fit_circuit(check, actuator, plane, before);
+    }
+
     if (options.convergence) {
         const std::size_t k = grid.size() > 1 ? 1 : 0;
         MeshOptions fine{options.mesh / 2};
@@ -321,6 +494,23 @@ nlohmann::ordered_json fem_json(const FemCheck& c) {
         j["convergence"] = {{"point", c.convergence_point}, {"size_in_gap_per_gap", c.options.mesh / 2},
                             {"nodes", c.convergence_nodes}, {"force_change", c.convergence_change},
                             {"pole1_flux_density_change", c.convergence_b_change}};
+    if (c.fit) {
+        const auto& f = *c.fit;
+        j["fit"] = {{"iron_added", f.iron_added},
+                    {"iron_path_length", f.iron_added ? nlohmann::ordered_json(f.path_length) : nlohmann::ordered_json(nullptr)},
+                    {"fringing_factor", f.factor},
+                    {"fringing_factor_at_bound", f.at_bound},
+                    {"force_rms_iron_only", f.rms_iron_only},
+                    {"force_rms_before", f.rms_before},
+                    {"force_rms_after", f.rms_after},
+                    {"force_worst_before", f.worst_before},
+                    {"force_worst_after", f.worst_after},
+                    {"current_gain", derivatives_json(f.current_gain, "circuit", "circuit_exact")},
+                    {"position_stiffness", derivatives_json(f.position_stiffness, "circuit", "circuit_exact")},
+                    {"leakage", "not fitted: slot leakage changes no force in the circuit model (docs/spec.md)"},
+                    {"snippet", f.snippet},
+                    {"models_derived", f.models_derived}};
+    }
     j["seconds_total"] = c.seconds;
     j["seconds_per_solve"] = c.seconds_per_solve;
     return j;
@@ -375,6 +565,29 @@ std::string fem_table(const FemCheck& c) {
                            "mean B by {:.3g} %\n",
                            c.convergence_point, c.options.mesh / 2, c.convergence_nodes, 100 * c.convergence_change,
                            c.section.pole_numbers.front(), 100 * c.convergence_b_change);
+    if (c.fit) {
+        const auto& f = *c.fit;
+        out += fmt::format("  fit over the {} points ({} models derived){}: fringing factor k = {}{}\n", c.points.size(),
+                           f.models_derived,
+                           f.iron_added ? fmt::format(", with iron of the FE's mu_r on a {:.4g} m path", f.path_length) : "",
+                           f.factor,
+                           f.at_bound ? " (the end of the search: fringing as A(1 + k g/w)(1 + k g/l) cannot raise the "
+                                        "force, and FE wants more)"
+                                      : "");
+        if (f.iron_added)
+            out += fmt::format("    with that iron alone (k = 0) the rms force error is {:.3g} %\n", 100 * f.rms_iron_only);
+        out += fmt::format("    force error, rms over the points: {:.3g} % before, {:.3g} % after; worst |F| ratio off by "
+                           "{:.3g} % before, {:.3g} % after\n",
+                           100 * f.rms_before, 100 * f.rms_after, 100 * f.worst_before, 100 * f.worst_after);
+        for (const auto& d : f.current_gain)
+            out += fmt::format("    K_i along {}: fitted circuit {:.5g}, FE/circuit {:.4f}\n", d.dof, d.circuit, ratio(d.fe, d.circuit));
+        for (const auto& d : f.position_stiffness)
+            out += fmt::format("    K_x along {}: fitted circuit {:.5g}, FE/circuit {:.4f}\n", d.dof, d.circuit, ratio(d.fe, d.circuit));
+        out += "    slot leakage is not fitted: it changes no force in the circuit model\n";
+        out += "    for the spec:\n";
+        std::istringstream lines(f.snippet);
+        for (std::string line; std::getline(lines, line);) out += "      " + line + "\n";
+    }
     out += fmt::format("  {} solves, {:.2f} s each (mesh and solve), {:.1f} s in all\n", c.points.size(), c.seconds_per_solve,
                        c.seconds);
     return out;

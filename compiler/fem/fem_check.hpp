@@ -32,6 +32,7 @@ struct FemOptions {
     double control = 0.25;       // |ΔÎ| / |Î0|
     bool small = false;          // three points only (nominal bias, control along the first dof, displaced)
     bool convergence = true;     // solve one point again at half the mesh size
+    bool fit = true;             // fit fringing (and iron, for an ideal-iron spec) to the FE forces
     unsigned parallel = 2;       // solver processes at once
     // Overrides the iron's relative permeability (tests: near-ideal iron).
     std::optional<double> relative_permeability;
@@ -42,6 +43,9 @@ struct IronPermeability {
     double relative = 0;
     std::string source;  // "iron.permeability" or the default's reason
 };
+// Without iron.permeability the circuit is ideal; the FE model needs a finite
+// value, high enough that the iron costs under 1 % of the gap mmf here.
+inline constexpr double default_relative_permeability = 10000.0;
 IronPermeability iron_permeability(const ir::Actuator& actuator);
 
 struct PointResult {
@@ -57,6 +61,23 @@ struct Derivative {
     std::string dof;
     double circuit = 0, fe = 0;  // same stencil for both
     double circuit_exact = 0;    // from the model's X_j or dX (eq 16)
+};
+
+// The circuit terms (ir::Fringing, and ir::Iron's permeability and path when
+// the spec gives none) that make the circuit model match the FE forces best:
+// least squares over every point's force, a golden-section search over the
+// fringing factor k, re-deriving the model for each k.
+struct CircuitFit {
+    bool iron_added = false;     // the spec has ideal iron: the FE's mu_r and a path from the geometry are added
+    double path_length = 0;      // [m] at the pole's area, when iron_added
+    double factor = 0;           // fringing k
+    bool at_bound = false;       // the best k is the search interval's end: the form cannot do better
+    double rms_iron_only = 0;    // with the iron added and k = 0 (equal to rms_before without iron_added)
+    double rms_before = 0, rms_after = 0;    // sqrt(sum (F_circ - F_FE)^2 / sum F_FE^2) over the points
+    double worst_before = 0, worst_after = 0;  // largest | |F_circ|/|F_FE| - 1 | of the loaded points
+    std::vector<Derivative> current_gain, position_stiffness;  // with the fitted model
+    std::string snippet;         // YAML to paste into the spec
+    std::size_t models_derived = 0;
 };
 
 struct FemCheck {
@@ -76,6 +97,7 @@ struct FemCheck {
     double convergence_change = 0;  // relative change of |F_FE| at half the mesh size
     double convergence_b_change = 0;  // of the first pole's mean gap B
     std::size_t convergence_nodes = 0;
+    std::optional<CircuitFit> fit;
     double seconds = 0, seconds_per_solve = 0;
 };
 

@@ -123,6 +123,20 @@ geometry: {rotor_radius: 40e-3, pole_width: 20e-3, slot_depth: 25e-3, back_iron:
     }
 }
 
+// The FE iron is the spec's iron.permeability, or a stated high default.
+TEST(FemCheck, IronPermeabilityFromTheSpecOrTheDefault) {
+    const std::string poles = R"(dofs: [x, y]
+poles:
+  - ring: {count: 4, first_angle: 0, gap: 1.0e-3 - x*cos(theta) - y*sin(theta), area: 4.0e-4, turns: 100}
+)";
+    const auto ideal = spec::read_spec_text("name: ideal\n" + poles, "ideal.yaml");
+    EXPECT_EQ(fem::iron_permeability(ideal).relative, fem::default_relative_permeability);
+    EXPECT_NE(fem::iron_permeability(ideal).source.find("no iron.permeability"), std::string::npos);
+    const auto iron = spec::read_spec_text("name: iron\n" + poles + "iron: {permeability: 2500, path_length: 0.09}\n", "iron.yaml");
+    EXPECT_EQ(fem::iron_permeability(iron).relative, 2500.0);
+    EXPECT_EQ(fem::iron_permeability(iron).source, "iron.permeability");
+}
+
 // The warning when the cross-section's face is not the circuit's pole area.
 TEST(FemCheck, WarnsWhenPoleAreaDiffersFromTheCrossSection) {
     const auto actuator = spec::read_spec_text(R"(name: warn
