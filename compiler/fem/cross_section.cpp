@@ -94,7 +94,7 @@ PoleProbe pole_probe(const CrossSection& s, std::size_t pole) {
 }
 
 std::string geo_file(const CrossSection& s, const OperatingPoint& point, const MeshOptions& mesh) {
-    data context;
+    emit::TemplateContext context;
     context.set("spec", s.spec);
     context.set("version", std::string(ambc::version));
     context.set("point", point.label);
@@ -149,7 +149,7 @@ std::string geo_file(const CrossSection& s, const OperatingPoint& point, const M
 }
 
 std::string pro_file(const CrossSection& s, const OperatingPoint& point, double relative_permeability) {
-    data context;
+    emit::TemplateContext context;
     context.set("spec", s.spec);
     context.set("version", std::string(ambc::version));
     context.set("point", point.label);
