@@ -1,8 +1,8 @@
 # The 8-pole bearing of specs/radial8.yaml with what the papers' ideal circuit
 # leaves out (issue 16): iron of finite permeability, fringing at the pole
 # faces and slot leakage between neighbouring poles. Not from a paper. The
-# stator is the radial8_fem geometry (rotor radius 40 mm, pole face 20 mm x
-# 24.55 mm = A, legs 25 mm, back iron 12 mm thick):
+# stator is like radial8_fem's (rotor radius 40 mm, pole face 20 mm x
+# 24.55 mm = A, legs 25 mm) with a thinner back iron, 12 mm:
 # - each pole's iron path at the pole's area: its 25 mm leg, plus half of the
 #   back-iron arc (28 mm at 12 mm x 24.55 mm) and half of the journal arc
 #   (13.5 mm, same section), scaled to the pole's area: 25 + 41.5*4.91/2.95
