@@ -360,8 +360,8 @@ int run(CLI::App& app, int argc, char** argv) {
             ambc::emit::write_file_atomically(dir / "fem_forces.svg", ambc::emit::plot_svg(ambc::fem::fem_plot(result)) + "\n");
         }
         out.write(ambc::fem::fem_table(result));
+        out.finish();  // the table before the note on stderr, which would otherwise land inside it on a terminal
         if (verbosity != Verbosity::quiet) std::fprintf(stderr, "wrote %s\n", (dir / "fem.json").lexically_normal().c_str());
-        out.finish();
         return exit_ok;
     }
     if (report->parsed()) {

@@ -111,9 +111,7 @@ FluxLimitedTable build_flux_limited_table(const PowerOptimalProblem& p, const Fl
             stops.push_back(first * flux_limited_rho(static_cast<double>(m) / (magnitudes - 1)));
         const FluxLimitedRay ray = trace(u, stops);
         if (ray.stop_points.size() != stops.size() || std::abs(ray.capacity - first) > 1e-6 * first) {
-            std::string towards;
-            for (Eigen::Index j = 0; j < k; ++j) towards += fmt::format("{}{} {:.6g}", j ? ", " : "", p.force_names[static_cast<std::size_t>(j)], u(j));
-            out.failure = fmt::format("the flux-limited map does not land on its table nodes towards ({})", towards);
+            out.failure = "the flux-limited map does not land on its table nodes towards " + direction_text(p, u, 6);
             return;
         }
         out.capacity = ray.capacity;
