@@ -160,6 +160,14 @@ MatrixXd kkt_matrix(const PowerOptimalProblem& p, const VectorXd& i, const Vecto
     return j;
 }
 
+namespace {
+// A corrected point of eq 14, by full Newton steps or chord steps alike:
+// iteration stops at `corrected`, and a point counts once steps stop helping
+// at `acceptable` (relative_measure).
+constexpr double corrected = 1e-14;
+constexpr double acceptable = 1e-12;
+}  // namespace
+
 OptimalPoint newton_correct(const PowerOptimalProblem& p, const VectorXd& force, const VectorXd& currents,
                             const VectorXd& multipliers) {
     const Eigen::Index s = p.set_count(), k = p.dof_count();
@@ -169,9 +177,9 @@ OptimalPoint newton_correct(const PowerOptimalProblem& p, const VectorXd& force,
     settings.max_iterations = 60;
     settings.solve = KktSolve::lu;
     settings.measure = [&](const VectorXd& r, const VectorXd& at) { return relative_measure(p, force, r, at.head(s)); };
-    settings.stop_at = 1e-14;
-    settings.only_improving_below = 1e-12;
-    settings.accept_at_most = 1e-12;
+    settings.stop_at = corrected;
+    settings.only_improving_below = acceptable;
+    settings.accept_at_most = acceptable;
     const KktNewtonResult result = kkt_newton(KktConditions{p, nullptr, no_rows_held}, force, z, settings);
     if (result.outcome == KktNewtonOutcome::singular)
         throw PowerOptimalError("the KKT matrix of eq 15 is singular at the requested force " + direction_text(p, force));
@@ -231,8 +239,7 @@ std::optional<OptimalPoint> chord_correct(const PowerOptimalProblem& p, const Eq
     VectorXd z = start, r;
     conditions.evaluate(force, z, &r, nullptr);
     double current = relative_measure(p, force, r, z.head(s));
-    // newton_correct's tolerances: done at 1e-14, accepted at 1e-12 once steps stop helping.
-    for (int step = 0; step < 12 && current > 1e-14; ++step) {
+    for (int step = 0; step < 12 && current > corrected; ++step) {
         VectorXd trial = z - lu.solve(r), r_trial;
         conditions.evaluate(force, trial, &r_trial, nullptr);
         const double measured = relative_measure(p, force, r_trial, trial.head(s));
@@ -241,7 +248,7 @@ std::optional<OptimalPoint> chord_correct(const PowerOptimalProblem& p, const Eq
         r = std::move(r_trial);
         current = measured;
     }
-    if (!(current <= 1e-12)) return std::nullopt;
+    if (!(current <= acceptable)) return std::nullopt;
     return OptimalPoint{force, z.head(s), z.tail(k), current};
 }
 
