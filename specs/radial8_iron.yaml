@@ -7,8 +7,9 @@
 #   back-iron arc (28 mm at 12 mm x 24.55 mm) and half of the journal arc
 #   (13.5 mm, same section), scaled to the pole's area: 25 + 41.5*4.91/2.95
 #   = 94 mm; mu_r 2000 (linear, well below saturation) makes it 4.7 % of the gap;
-# - fringing: each face edge widened by 0.6 gap (a first estimate; `ambc fem`
-#   fits it to a finite-element model of the same stator);
+# - fringing: 0.69 times the textbook edge permeance, reaching 6.1 mm (half
+#   the 12.2 mm slot opening at the bore): what `ambc fem` fits on
+#   radial8_fem's finite-element model, whose teeth and slots are these;
 # - slot leakage mu0 * stack * slot depth / (3 * slot width) = 2e-8 H between
 #   neighbouring poles (the 1/3: the coil's mmf grows along the slot).
 # An amplifier and bias currents make the dynamics (inductance with leakage,
@@ -35,7 +36,7 @@ iron:
   journal: {area: A}
   permeability: 2000   # relative permeability of stator and rotor iron
   path_length: 94e-3   # iron in series with each pole's gap, at the pole's area [m]
-fringing: {factor: 0.6, width: 20e-3, length: 24.55e-3}
+fringing: {factor: 0.69, width: 20e-3, length: 24.55e-3, reach: 6.1e-3}
 leakage: {permeance: 2e-8}   # [H] between each two neighbouring poles
 faults: [[8]]
 amplifier:

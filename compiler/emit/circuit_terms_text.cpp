@@ -33,9 +33,10 @@ std::vector<std::string> circuit_terms_lines(const ir::Actuator& a) {
     else
         lines.push_back("  ideal iron (no iron.permeability)");
     if (a.fringing)
-        lines.push_back(fmt::format("  fringing: each face edge widened by {:g} gap (width {}, length {})",
+        lines.push_back(fmt::format("  fringing: {:g} times the edge permeance (2e/pi) ln(1 + pi r/(2g)) of each face "
+                                    "(width {}, length {}, reach r {})",
                                     solve::to_double(a.fringing->factor), per_pole_text(a.fringing->widths, "m"),
-                                    per_pole_text(a.fringing->lengths, "m")));
+                                    per_pole_text(a.fringing->lengths, "m"), per_pole_text(a.fringing->reaches, "m")));
     else
         lines.push_back("  no fringing");
     if (a.leakage)

@@ -78,7 +78,8 @@ json json_report(const model::MagneticModel& model, const solve::NominalModel& n
         if (a.fringing)
             terms["fringing"] = {{"factor", solve::to_double(a.fringing->factor)},
                                  {"widths", doubles(a.fringing->widths)},
-                                 {"lengths", doubles(a.fringing->lengths)}};
+                                 {"lengths", doubles(a.fringing->lengths)},
+                                 {"reaches", doubles(a.fringing->reaches)}};
         if (a.leakage) terms["leakage"] = {{"permeance", solve::to_double(a.leakage->permeance)}};
         report["circuit_terms"] = terms;
     }

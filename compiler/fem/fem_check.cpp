@@ -80,6 +80,17 @@ double iron_path_length(const CrossSection& s) {
            arc / 2 * journal_mid * pole_area / (journal_depth * s.stack_length);
 }
 
+double fringing_reach(const CrossSection& s) {
+    const std::size_t n = s.pole_angles.size();
+    double narrowest = 2 * M_PI;
+    for (std::size_t k = 0; k < n; ++k) {
+        double spacing = std::remainder(s.pole_angles[(k + 1) % n] - s.pole_angles[k], 2 * M_PI);
+        if (n == 1) spacing = 2 * M_PI;
+        narrowest = std::min(narrowest, std::abs(spacing));
+    }
+    return std::max((narrowest * s.bore_radius - s.pole_width) / 2, s.gap);
+}
+
 struct FitPoint {
     std::vector<double> circuit;  // per plane dof
 };
@@ -139,18 +150,25 @@ CircuitFit fit_circuit(const FemCheck& check, const ir::Actuator& spec_actuator,
         base.iron.path_areas.clear();
         for (const auto& pole : base.poles) base.iron.path_areas.push_back(pole.area);
     }
+    // Each pole's fringe reaches half its narrower slot's opening at the bore,
+    // where the neighbour's fringe meets it. The cross-section has no stack
+    // ends, so the fitted circuit has none either (ir::Fringing::stack_ends).
+    fit.reach = fringing_reach(s);
     const auto with_factor = [&](double k) {
         ir::Actuator a = base;
         ir::Fringing f;
         f.factor = exact(k);
         f.widths.assign(a.poles.size(), a.geometry->pole_width);
         f.lengths.assign(a.poles.size(), a.geometry->stack_length);
+        f.reaches.assign(a.poles.size(), exact(fit.reach));
+        f.stack_ends = false;
         f.where = a.geometry->where;
         a.fringing = f;
         ++fit.models_derived;
         return circuit_forces(a, plane, check.points);
     };
-    // Golden section on [0, 3]: the error is unimodal in k (the effective face grows monotonically with it).
+    // Golden section on [0, 3]: the force grows monotonically with k, so the
+    // squared error is unimodal in it.
     const double phi = (std::sqrt(5.0) - 1) / 2;
     double lo = 0, hi = 3;
     double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo);
@@ -163,14 +181,12 @@ CircuitFit fit_circuit(const FemCheck& check, const ir::Actuator& spec_actuator,
         }
     }
     fit.factor = std::round((lo + hi) / 2 * 1000) / 1000;
-    // At k = 0 the fit's interval ends. With A_eff = A(1 + k g/w)(1 + k g/l)
-    // the force at given ampere-turns goes as A_eff - g dA_eff/dg =
-    // A(1 - k^2 g^2/(w l)): fringing of this form never raises the force, so an
-    // FE force above the circuit's leaves the best k at 0.
-    if (fit.factor <= 2e-3) {
-        fit.factor = 0;
-        fit.at_bound = true;
-    }
+    // An FE force below the circuit's even with the iron added leaves the best
+    // k at 0: fringing only adds force, and the difference is elsewhere
+    // (saturation, which linear FE iron has not, or an iron path longer than
+    // the one estimated from the geometry).
+    if (fit.factor <= 2e-3 || fit.factor >= 3 - 2e-3) fit.at_bound = true;
+    if (fit.factor <= 2e-3) fit.factor = 0;
     fit.rms_iron_only = fit.iron_added ? relative_rms(with_factor(0), check.points) : relative_rms(before, check.points);
     const auto after = with_factor(fit.factor);
     fit.rms_before = relative_rms(before, check.points);
@@ -219,7 +235,9 @@ CircuitFit fit_circuit(const FemCheck& check, const ir::Actuator& spec_actuator,
         snippet += fmt::format("iron:\n  permeability: {}   # the FE model's\n  path_length: {:.4g}   # leg + half the "
                                "back-iron and journal arcs, at the pole's area [m]\n",
                                check.iron.relative, fit.path_length);
-    snippet += fmt::format("fringing: {{factor: {}, width: {}, length: {}}}\n", fit.factor, s.pole_width, s.stack_length);
+    snippet += fmt::format("fringing: {{factor: {}, width: {:.6g}, length: {:.6g}, reach: {:.4g}}}   # fitted on the "
+                           "2-D section; the stack ends fringe by the same k\n",
+                           fit.factor, s.pole_width, s.stack_length, fit.reach);
     fit.snippet = snippet;
     return fit;
 }
@@ -379,7 +397,7 @@ FemCheck run_fem_check(const Compilation& compilation, const FemOptions& options
         }
     }
 
-    if (options.fit && !options.small) {
+    if (options.fit) {
         ProgressStage stage(progress, check.spec, "fitting the circuit's fringing factor to the FE forces");
         std::vector<FitPoint> before;
         for (const auto& p : check.points) before.push_back(FitPoint{p.circuit_force});
@@ -499,6 +517,7 @@ nlohmann::ordered_json fem_json(const FemCheck& c) {
         j["fit"] = {{"iron_added", f.iron_added},
                     {"iron_path_length", f.iron_added ? nlohmann::ordered_json(f.path_length) : nlohmann::ordered_json(nullptr)},
                     {"fringing_factor", f.factor},
+                    {"fringing_reach", f.reach},
                     {"fringing_factor_at_bound", f.at_bound},
                     {"force_rms_iron_only", f.rms_iron_only},
                     {"force_rms_before", f.rms_before},
@@ -571,8 +590,9 @@ std::string fem_table(const FemCheck& c) {
                            f.models_derived,
                            f.iron_added ? fmt::format(", with iron of the FE's mu_r on a {:.4g} m path", f.path_length) : "",
                            f.factor,
-                           f.at_bound ? " (the end of the search: fringing as A(1 + k g/w)(1 + k g/l) cannot raise the "
-                                        "force, and FE wants more)"
+                           f.at_bound ? (f.factor == 0 ? " (the end of the search: fringing only adds force, and the "
+                                                         "FE force is below the circuit's)"
+                                                       : " (the end of the search, 3 times the textbook permeance)")
                                       : "");
         if (f.iron_added)
             out += fmt::format("    with that iron alone (k = 0) the rms force error is {:.3g} %\n", 100 * f.rms_iron_only);

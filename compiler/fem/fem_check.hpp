@@ -71,6 +71,7 @@ struct CircuitFit {
     bool iron_added = false;     // the spec has ideal iron: the FE's mu_r and a path from the geometry are added
     double path_length = 0;      // [m] at the pole's area, when iron_added
     double factor = 0;           // fringing k
+    double reach = 0;            // [m] the fringe's reach: half the narrowest slot opening at the bore
     bool at_bound = false;       // the best k is the search interval's end: the form cannot do better
     double rms_iron_only = 0;    // with the iron added and k = 0 (equal to rms_before without iron_added)
     double rms_before = 0, rms_after = 0;    // sqrt(sum (F_circ - F_FE)^2 / sum F_FE^2) over the points

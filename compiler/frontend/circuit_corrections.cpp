@@ -85,17 +85,26 @@ void SpecReader::read_fringing(const Field& field) {
     const auto k = read_constant(*factor);
     if (!k) return;
     if (const auto v = real_value(*k); !v || *v < 0 || *v > 10) {
-        error(location(*factor), v ? fmt::format("fringing factor {} is outside 0 to 10 (gaps by which each side of "
-                                                 "a pole face widens; about 0.5 to 1 is usual)", format_g(*v))
+        error(location(*factor), v ? fmt::format("fringing factor {} is outside 0 to 10 (the multiple of the "
+                                                 "textbook edge permeance; 1 is the textbook's)", format_g(*v))
                                    : std::string("fringing factor is not a real number"));
         return;
     }
     fringing.factor = *k;
     const auto widths = read_per_pole(*width, "fringing", "m");
     const auto lengths = read_per_pole(*length, "fringing", "m");
-    if (!widths || !lengths) return;
+    std::optional<std::vector<ex>> reaches;
+    if (const Field* reach = fields.find("reach")) reaches = read_per_pole(*reach, "fringing", "m");
+    if (!widths || !lengths || (fields.find("reach") && !reaches)) return;
     fringing.widths = *widths;
     fringing.lengths = *lengths;
+    // Without a reach, half the face's width: where the fringes of two poles
+    // whose slot is as wide as a pole meet (model/pole_path.hpp).
+    if (reaches) {
+        fringing.reaches = std::move(*reaches);
+    } else {
+        for (const auto& w : fringing.widths) fringing.reaches.push_back(w / 2);
+    }
     actuator_.fringing = std::move(fringing);
 }
 

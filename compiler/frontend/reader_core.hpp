@@ -80,7 +80,7 @@ inline const std::vector<std::string> circuit_keys = {"poles", "back_iron", "jou
 inline const std::vector<std::string> coils_keys = {"sets", "failed", "null_space", "resistance"};
 inline const std::vector<std::string> iron_keys = {"saturation", "back_iron", "journal", "permeability", "path_length",
                                                    "path_area"};
-inline const std::vector<std::string> fringing_keys = {"factor", "width", "length"};
+inline const std::vector<std::string> fringing_keys = {"factor", "width", "length", "reach"};
 inline const std::vector<std::string> leakage_keys = {"permeance"};
 inline const std::vector<std::string> iron_path_keys = {"area", "length"};
 inline const std::vector<std::string> inverse_keys = {"kind",         "bias",         "weights",

@@ -113,12 +113,17 @@ struct Iron {
     SourceLocation where;
 };
 
-// Fringing: the gap's flux spreads beyond the pole face, so the face acts
-// as if widened by `factor` gaps in each direction (model/pole_path.hpp).
+// Fringing: flux that leaves a pole's flanks near its face and crosses to
+// the rotor beside it, a permeance in parallel with the face's A/g that
+// grows as the gap closes (model/pole_path.hpp).
 struct Fringing {
-    GiNaC::ex factor;               // dimensionless, >= 0; 0 is no fringing
+    GiNaC::ex factor;                // dimensionless, >= 0: 0 is no fringing, 1 the textbook edge permeance
     std::vector<GiNaC::ex> widths;   // m, per pole: the face's tangential width
-    std::vector<GiNaC::ex> lengths;  // m, per pole: the face's axial length
+    std::vector<GiNaC::ex> lengths;  // m, per pole: the face's axial length (the stack)
+    std::vector<GiNaC::ex> reaches;  // m, per pole: how far from each edge the fringe reaches
+    // The two edges across the stack's ends fringe too. Only `ambc fem`'s
+    // fit clears it: its 2-D cross-section has no stack ends.
+    bool stack_ends = true;
     SourceLocation where;
 };
 

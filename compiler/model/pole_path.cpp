@@ -6,13 +6,17 @@ bool ideal_pole_paths(const ir::Actuator& actuator) {
     return !actuator.iron.permeability && !actuator.fringing;
 }
 
-GiNaC::ex gap_reluctance(const ir::Actuator& actuator, std::size_t pole, const GiNaC::ex& gap) {
+GiNaC::ex gap_permeance(const ir::Actuator& actuator, std::size_t pole, const GiNaC::ex& gap) {
     const GiNaC::ex& area = actuator.poles[pole].area;
-    if (!actuator.fringing || actuator.fringing->factor.is_zero()) return gap / area;
+    if (!actuator.fringing || actuator.fringing->factor.is_zero()) return area / gap;
     const auto& f = *actuator.fringing;
-    const GiNaC::ex effective_area =
-        area * (1 + f.factor * gap / f.widths[pole]) * (1 + f.factor * gap / f.lengths[pole]);
-    return gap / effective_area;
+    const GiNaC::ex edges = 2 * f.lengths[pole] + (f.stack_ends ? 2 * f.widths[pole] : GiNaC::ex(0));
+    return area / gap + f.factor * 2 * edges / GiNaC::Pi * GiNaC::log(1 + GiNaC::Pi * f.reaches[pole] / (2 * gap));
+}
+
+GiNaC::ex gap_reluctance(const ir::Actuator& actuator, std::size_t pole, const GiNaC::ex& gap) {
+    if (!actuator.fringing || actuator.fringing->factor.is_zero()) return gap / actuator.poles[pole].area;
+    return GiNaC::pow(gap_permeance(actuator, pole, gap), -1);
 }
 
 GiNaC::ex iron_reluctance(const ir::Actuator& actuator, std::size_t pole) {

@@ -1,4 +1,4 @@
-# expect: 8:20: error: fringing factor -0.5 is outside 0 to 10 (gaps by which each side of a pole face widens; about 0.5 to 1 is usual)
+# expect: 8:20: error: fringing factor -0.5 is outside 0 to 10 (the multiple of the textbook edge permeance; 1 is the textbook's)
 name: bad
 dofs: [x]
 pole_defaults: {area: 1.0e-4, turns: 100}

@@ -184,17 +184,18 @@ TYPED_TEST(RoundTrip, GapsFluxAndForceEqualTheSymbolicModel) {
 TYPED_TEST(RoundTrip, ForceIsTheEnergyGradient) {
     std::mt19937_64 rng(7);
     const auto amplitude = this->amplitudes();
-    // Each pole's path energy per B^2, A^2 R_j(g)/(2 mu0) with R_j = g/A_eff(g)
-    // + l/(mu_r A_fe) (model/pole_path.hpp; the ideal g A/(2 mu0) of eq 11),
-    // written here from the spec's numbers.
+    // Each pole's path energy per B^2, A^2 R_j(g)/(2 mu0) with R_j = 1/P_gap(g)
+    // + l/(mu_r A_fe), P_gap = A/g + (2 k e/pi) ln(1 + pi r/(2 g)) (model/pole_path.hpp;
+    // the ideal g A/(2 mu0) of eq 11), written here from the spec's numbers.
     const auto& actuator = this->model().actuator;
     const auto d = [](const GiNaC::ex& e) { return ambc::solve::to_double(e); };
-    std::vector<double> area, widen_width, widen_length, iron;
+    std::vector<double> area, edge_permeance, edge_offset, iron;
     for (std::size_t j = 0; j < actuator.poles.size(); ++j) {
         area.push_back(d(actuator.poles[j].area));
-        const double k = actuator.fringing ? d(actuator.fringing->factor) : 0.0;
-        widen_width.push_back(actuator.fringing ? k / d(actuator.fringing->widths[j]) : 0.0);
-        widen_length.push_back(actuator.fringing ? k / d(actuator.fringing->lengths[j]) : 0.0);
+        const auto& f = actuator.fringing;
+        const double edges = f ? 2 * d(f->lengths[j]) + (f->stack_ends ? 2 * d(f->widths[j]) : 0.0) : 0.0;
+        edge_permeance.push_back(f ? d(f->factor) * 2 * edges / M_PI : 0.0);
+        edge_offset.push_back(f ? M_PI * d(f->reaches[j]) / 2 : 1.0);
         iron.push_back(actuator.iron.permeability ? d(actuator.iron.path_lengths[j]) /
                                                         (d(*actuator.iron.permeability) * d(actuator.iron.path_areas[j]))
                                                   : 0.0);
@@ -209,8 +210,8 @@ TYPED_TEST(RoundTrip, ForceIsTheEnergyGradient) {
             const auto g = TypeParam::gaps(position);
             double e = 0;
             for (std::size_t j = 0; j < TypeParam::n; ++j) {
-                const double effective_area = area[j] * (1 + widen_width[j] * g[j]) * (1 + widen_length[j] * g[j]);
-                const double reluctance = g[j] / effective_area + iron[j];  // times mu0
+                const double permeance = area[j] / g[j] + edge_permeance[j] * std::log1p(edge_offset[j] / g[j]);
+                const double reluctance = 1 / permeance + iron[j];  // times mu0
                 e += area[j] * area[j] * reluctance * b[j] * b[j] / (2 * mu0);  // eq 11
             }
             return e;

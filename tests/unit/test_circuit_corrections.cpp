@@ -58,34 +58,55 @@ double value(const ex& e, const ambc::model::MagneticModel& model, double x, dou
     return ambc::solve::to_double(e.subs(at));
 }
 
-// Gap reluctance of a w x l face widened by k g at each edge, and its slope.
-double gap_reluctance(double g, double k, double w, double l) { return g / (mu0 * A * (1 + k * g / w) * (1 + k * g / l)); }
-double gap_reluctance_slope(double g, double k, double w, double l) {
-    const double a = k / w, b = k / l, u = (1 + a * g) * (1 + b * g);
-    return (1 - a * b * g * g) / (mu0 * A * u * u);
+// Gap reluctance of a w x l face with its four edges' fringing permeance
+// (2 k e/pi) ln(1 + pi r/(2 g)), e = 2 (w + l), and its slope, written out
+// from Hanselman's quarter-circle path (model/pole_path.hpp cites it).
+double gap_permeance(double g, double k, double w, double l, double r) {
+    return A / g + 2 * k * 2 * (w + l) / M_PI * std::log(1 + M_PI * r / (2 * g));
+}
+double gap_reluctance(double g, double k, double w, double l, double r) { return 1 / (mu0 * gap_permeance(g, k, w, l, r)); }
+double gap_reluctance_slope(double g, double k, double w, double l, double r) {
+    const double a = M_PI * r / 2;
+    const double slope = -A / (g * g) - 2 * k * 2 * (w + l) / M_PI * a / (g * (g + a));
+    return -slope / (mu0 * std::pow(gap_permeance(g, k, w, l, r), 2));
 }
 
 TEST(CircuitCorrections, HorseshoeForceAndFluxMatchAHandCalculation) {
-    // Different iron on the two poles of each horseshoe, fringing on a 8 mm x 12 mm face.
-    const double mu_r = 800, k = 0.7, w = 8e-3, l = 12e-3;
+    // Different iron on the two poles of each horseshoe, fringing on a 8 mm x 12 mm face reaching 3 mm.
+    const double mu_r = 800, k = 0.7, w = 8e-3, l = 12e-3, r = 3e-3;
     const double lengths[4] = {0.05, 0.07, 0.04, 0.06}, areas[4] = {1.2e-4, 1.2e-4, 0.9e-4, 1.1e-4};
     const auto model = derive(horseshoes(
         "  permeability: 800\n  path_length: [0.05, 0.07, 0.04, 0.06]\n  path_area: [1.2e-4, 1.2e-4, 0.9e-4, 1.1e-4]",
-        "fringing: {factor: 0.7, width: 8e-3, length: 12e-3}"));
+        "fringing: {factor: 0.7, width: 8e-3, length: 12e-3, reach: 3e-3}"));
     const double x = 2.2e-4, c1 = 1.3, c2 = 0.4;
     const auto iron = [&](int j) { return lengths[j] / (mu0 * mu_r * areas[j]); };
     const double gu = g0 - x, gl = g0 + x;
     // One loop per horseshoe: 2 N c = (R_a + R_b) phi; F = -sum phi^2/2 dR_gap/dx.
-    const double phi_u = 2 * N * c1 / (2 * gap_reluctance(gu, k, w, l) + iron(0) + iron(1));
-    const double phi_l = 2 * N * c2 / (2 * gap_reluctance(gl, k, w, l) + iron(2) + iron(3));
-    const double force = phi_u * phi_u * gap_reluctance_slope(gu, k, w, l) - phi_l * phi_l * gap_reluctance_slope(gl, k, w, l);
+    const double phi_u = 2 * N * c1 / (2 * gap_reluctance(gu, k, w, l, r) + iron(0) + iron(1));
+    const double phi_l = 2 * N * c2 / (2 * gap_reluctance(gl, k, w, l, r) + iron(2) + iron(3));
+    const double force =
+        phi_u * phi_u * gap_reluctance_slope(gu, k, w, l, r) - phi_l * phi_l * gap_reluctance_slope(gl, k, w, l, r);
     EXPECT_NEAR(value(model.force[0], model, x, c1, c2), force, 1e-12 * std::abs(force));
     EXPECT_NEAR(value(model.flux[0], model, x, c1, c2), phi_u / A, 1e-12 * phi_u / A);
     EXPECT_NEAR(value(model.flux[1], model, x, c1, c2), -phi_u / A, 1e-12 * phi_u / A);
     EXPECT_NEAR(value(model.flux[2], model, x, c1, c2), phi_l / A, 1e-12 * phi_l / A);
-    // Less force than the ideal circuit's at the same currents: the iron drops mmf, fringing lowers dR/dg.
+    // At the same currents the iron lowers the force (it drops mmf) and
+    // fringing raises it (its permeance grows as the gap closes).
     const auto ideal = derive(horseshoes("", ""));
-    EXPECT_LT(value(model.force[0], model, x, c1, 0), 0.9 * value(ideal.force[0], ideal, x, c1, 0));
+    const auto iron_only = derive(horseshoes("  permeability: 800\n  path_length: 0.05", ""));
+    const auto fringing_only = derive(horseshoes("", "fringing: {factor: 0.7, width: 8e-3, length: 12e-3, reach: 3e-3}"));
+    const double f_ideal = value(ideal.force[0], ideal, x, c1, 0);
+    EXPECT_LT(value(iron_only.force[0], iron_only, x, c1, 0), 0.95 * f_ideal);
+    EXPECT_GT(value(fringing_only.force[0], fringing_only, x, c1, 0), 1.05 * f_ideal);
+}
+
+TEST(CircuitCorrections, FringingReachDefaultsToHalfTheFaceWidth) {
+    const auto stated = derive(horseshoes("", "fringing: {factor: 0.7, width: 8e-3, length: 12e-3, reach: 4e-3}"));
+    const auto by_default = derive(horseshoes("", "fringing: {factor: 0.7, width: 8e-3, length: 12e-3}"));
+    const double x = 1.1e-4, c1 = 0.8, c2 = 1.4;
+    EXPECT_EQ(value(by_default.force[0], by_default, x, c1, c2), value(stated.force[0], stated, x, c1, c2));
+    const auto farther = derive(horseshoes("", "fringing: {factor: 0.7, width: 8e-3, length: 12e-3, reach: 8e-3}"));
+    EXPECT_GT(value(farther.force[0], farther, x, c1, 0), value(stated.force[0], stated, x, c1, 0));
 }
 
 TEST(CircuitCorrections, TheIdealCircuitIsTheLimit) {
@@ -115,7 +136,7 @@ TEST(CircuitCorrections, LeakageAddsItsInductanceToEachCoil) {
         const auto e = ambc::model::derive_electrical(model);
         return ambc::solve::to_double(e.inductance_exact(0, 0));
     };
-    const double R = gap_reluctance(g0, 0, 1, 1);  // ideal gap, one pole
+    const double R = gap_reluctance(g0, 0, 1, 1, 1);  // ideal gap, one pole
     const double ideal = inductance(derive(horseshoes("", "")));
     EXPECT_NEAR(ideal, 2 * N * N / R, 1e-12 * ideal);
     const double leaky = inductance(derive(horseshoes("", "leakage: {permeance: 3e-8}")));
@@ -145,7 +166,7 @@ iron:
   permeability: 1500
   path_length: [0.06, 0.08, 0.05, 0.07, 0.09, 0.065]
   path_area: [3e-4, 3.5e-4, 4e-4, 3e-4, 3.2e-4, 5e-4]
-fringing: {factor: 0.8, width: [0.015, 0.016, 0.017, 0.018, 0.019, 0.02], length: 0.02}
+fringing: {factor: 0.8, width: [0.015, 0.016, 0.017, 0.018, 0.019, 0.02], length: 0.02, reach: [4e-3, 5e-3, 6e-3, 7e-3, 8e-3, 9e-3]}
 leakage: {permeance: 1e-8}
 )";
     const auto model = ambc::model::derive(ambc::spec::read_spec_text(spec, "ring6.yaml"));

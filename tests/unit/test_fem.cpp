@@ -80,7 +80,7 @@ TEST_F(FemCheckTest, NoForceAtCentreWithSymmetricBias) {
 }
 
 // A control current along x pulls along x in both models, the FE force a
-// little below the ideal circuit's (fringing and iron reluctance), and the
+// little above the ideal circuit's (fringing), and the
 // displaced rotor is pulled further out (negative stiffness) in both.
 TEST_F(FemCheckTest, ControlAndDisplacementForcesAgreeInSignAndSize) {
     const auto& control = check_->points[1];
@@ -92,6 +92,24 @@ TEST_F(FemCheckTest, ControlAndDisplacementForcesAgreeInSignAndSize) {
     EXPECT_GT(displaced.circuit_force[0], 0.0);
     EXPECT_GT(displaced.fe_force[0], 0.0);
     EXPECT_NEAR(displaced.fe_force[0] / displaced.circuit_force[0], 1.0, 0.15);
+}
+
+// The circuit's fringing (model/pole_path.hpp) is fitted to the FE forces:
+// FE, which sees the flux round the faces' edges, pulls harder than A/g
+// alone, so the fitted factor is positive, near the textbook's 1, and takes
+// most of the difference away. (Measured at this coarse mesh, 3 points, mu_r
+// 1e5: k = 0.603, rms 3.1 % -> 0.03 %; on radial8_fem's 25 points, 0.25 g0
+// mesh, mu_r 1e4: k = 0.689, rms 2.25 % -> 0.12 %.)
+TEST_F(FemCheckTest, FittedFringingClosesTheForceGap) {
+    ASSERT_TRUE(check_->fit.has_value());
+    const auto& fit = *check_->fit;
+    EXPECT_FALSE(fit.at_bound);
+    EXPECT_GT(fit.factor, 0.3);
+    EXPECT_LT(fit.factor, 1.2);
+    EXPECT_GT(fit.rms_before, 0.01);
+    EXPECT_LT(fit.rms_after, fit.rms_before / 4);
+    // Half the slot opening at the bore: (2 pi 41 mm/8 - 20 mm)/2.
+    EXPECT_NEAR(fit.reach, (2 * M_PI * 41e-3 / 8 - 20e-3) / 2, 1e-12);
 }
 
 TEST(FemCheck, RefusesASpecWithoutGeometry) {

@@ -47,8 +47,8 @@ public:
         area_.resize(n);
         turns_.resize(n);
         iron_.setZero(n);
-        widen_width_.setZero(n);
-        widen_length_.setZero(n);
+        edge_permeance_.setZero(n);
+        edge_offset_.setOnes(n);
         for (Index j = 0; j < n; ++j) {
             const auto uj = static_cast<std::size_t>(j);
             area_(j) = to_double(a.poles[uj].area);
@@ -57,9 +57,11 @@ public:
                 iron_(j) = to_double(a.iron.path_lengths[uj]) /
                            (mu0_ * to_double(*a.iron.permeability) * to_double(a.iron.path_areas[uj]));
             if (a.fringing) {
-                const double k = to_double(a.fringing->factor);
-                widen_width_(j) = k / to_double(a.fringing->widths[uj]);
-                widen_length_(j) = k / to_double(a.fringing->lengths[uj]);
+                const auto& f = *a.fringing;
+                const double edges =
+                    2 * to_double(f.lengths[uj]) + (f.stack_ends ? 2 * to_double(f.widths[uj]) : 0.0);
+                edge_permeance_(j) = to_double(f.factor) * 2 * edges / M_PI;
+                edge_offset_(j) = M_PI * to_double(f.reaches[uj]) / 2;
             }
         }
         if (a.leakage) leakage_ = to_double(a.leakage->permeance);
@@ -120,23 +122,23 @@ public:
     }
 
 private:
-    // A_eff = A (1 + a g)(1 + b g) with a = k/w, b = k/l (no fringing: a = b = 0).
-    [[nodiscard]] double reluctance(Index j, double g) const {
-        const double widen = (1 + widen_width_(j) * g) * (1 + widen_length_(j) * g);
-        return g / (mu0_ * area_(j) * widen) + iron_(j);
+    // P/μ0 = A/g + c ln(1 + a/g), c = 2 k e/π, a = π r/2 (c = 0: no fringing).
+    [[nodiscard]] double gap_permeance(Index j, double g) const {
+        return area_(j) / g + edge_permeance_(j) * std::log1p(edge_offset_(j) / g);
     }
-    // d/dg of g/(μ0 A (1 + a g)(1 + b g)) = (1 − a b g²)/(μ0 A (1 + a g)²(1 + b g)²)
+    [[nodiscard]] double reluctance(Index j, double g) const { return 1 / (mu0_ * gap_permeance(j, g)) + iron_(j); }
+    // d/dg of 1/(μ0 P) = −P'/(μ0 P²), P' = −A/g² − c a/(g (g + a))
     [[nodiscard]] double gap_reluctance_slope(Index j, double g) const {
-        const double a = widen_width_(j), b = widen_length_(j);
-        const double u = (1 + a * g) * (1 + b * g);
-        return (1 - a * b * g * g) / (mu0_ * area_(j) * u * u);
+        const double P = gap_permeance(j, g);
+        const double slope = -area_(j) / (g * g) - edge_permeance_(j) * edge_offset_(j) / (g * (g + edge_offset_(j)));
+        return -slope / (mu0_ * P * P);
     }
 
     const model::MagneticModel& model_;
     MatrixXd C_;
     VectorXd area_, turns_;
     VectorXd iron_;                        // l/(μ0 μ_r A_fe) per pole [1/H]
-    VectorXd widen_width_, widen_length_;  // k/w, k/l per pole [1/m]
+    VectorXd edge_permeance_, edge_offset_;  // c = 2 k e/π [m], a = π r/2 [m] per pole
     double leakage_ = 0.0;                 // slot permeance [H]
     double mu0_ = to_double(4 * GiNaC::Pi / GiNaC::numeric(10000000));
 };
