@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "model/pole_path.hpp"
 #include "solve/nominal.hpp"
 
 namespace ambc::fem {
@@ -93,6 +94,11 @@ double fringing_reach(const CrossSection& s) {
 
 struct FitPoint {
     std::vector<double> circuit;  // per plane dof
+    // The circuit's magnetic energy without slot leakage, sum_j D_jj B_j^2
+    // (eq 11 with each pole's path, model/pole_path.hpp) [J], and what one
+    // henry of leakage between each two neighbouring poles adds to it,
+    // 1/2 sum (N_a I_a - N_b I_b)^2 [A^2].
+    double energy = 0, leakage_energy_per_henry = 0;
 };
 
 std::vector<FitPoint> circuit_forces(const ir::Actuator& actuator, const std::vector<std::size_t>& plane,
@@ -105,6 +111,15 @@ std::vector<FitPoint> circuit_forces(const ir::Actuator& actuator, const std::ve
         for (std::size_t i = 0; i < m.current_count; ++i) at[m.currents[i]] = p.currents[i];
         FitPoint f;
         for (std::size_t q : plane) f.circuit.push_back(value_at(m.force[q], at));
+        std::vector<double> mmf(m.pole_count);
+        for (std::size_t j = 0; j < m.pole_count; ++j) {
+            const double b = value_at(m.flux[j], at);
+            f.energy += value_at(m.energy_diagonal[j], at) * b * b;
+            mmf[j] = solve::to_double(actuator.poles[j].turns) * value_at(m.pole_currents[j], at);
+        }
+        for (const auto& circuit : actuator.circuits)
+            for (const auto& [a, b] : model::neighbouring_poles(circuit))
+                f.leakage_energy_per_henry += 0.5 * std::pow(mmf[static_cast<std::size_t>(a)] - mmf[static_cast<std::size_t>(b)], 2);
         out.push_back(f);
     }
     return out;
@@ -193,6 +208,30 @@ CircuitFit fit_circuit(const FemCheck& check, const ir::Actuator& spec_actuator,
     fit.rms_after = relative_rms(after, check.points);
     fit.worst_before = worst_ratio(before, check.points);
     fit.worst_after = worst_ratio(after, check.points);
+    // Slot leakage changes no force, but the coils' flux: the FE energy left
+    // over by the fitted circuit is, in the circuit's terms, 1/2 P_L sum
+    // (N_a I_a - N_b I_b)^2 over neighbouring poles (ir::Leakage), linear in
+    // P_L, so least squares gives it directly. Only the 2-D slot's share: end
+    // windings, outside the section, leak too.
+    {
+        double num = 0, den = 0, e_before = 0, norm = 0;
+        for (std::size_t k = 0; k < check.points.size(); ++k) {
+            const double rest = check.points[k].fe.energy - after[k].energy;
+            num += rest * after[k].leakage_energy_per_henry;
+            den += std::pow(after[k].leakage_energy_per_henry, 2);
+            e_before += rest * rest;
+            norm += std::pow(check.points[k].fe.energy, 2);
+        }
+        fit.leakage = den > 0 ? std::max(0.0, num / den) : 0.0;
+        double e_after = 0;
+        for (std::size_t k = 0; k < check.points.size(); ++k)
+            e_after += std::pow(check.points[k].fe.energy - after[k].energy - fit.leakage * after[k].leakage_energy_per_henry, 2);
+        fit.energy_rms_before = norm > 0 ? std::sqrt(e_before / norm) : 0.0;
+        fit.energy_rms_after = norm > 0 ? std::sqrt(e_after / norm) : 0.0;
+        for (std::size_t k = 0; k < check.points.size(); ++k)
+            fit.leakage_share = std::max(fit.leakage_share, fit.leakage * after[k].leakage_energy_per_henry /
+                                                                std::max(check.points[k].fe.energy, 1e-300));
+    }
     // K_i and K_x of the fitted model, by the same stencils as before.
     const auto find = [&](const std::string& label) -> std::optional<std::size_t> {
         for (std::size_t k = 0; k < check.points.size(); ++k)
@@ -238,6 +277,7 @@ CircuitFit fit_circuit(const FemCheck& check, const ir::Actuator& spec_actuator,
     snippet += fmt::format("fringing: {{factor: {}, width: {:.6g}, length: {:.6g}, reach: {:.4g}}}   # fitted on the "
                            "2-D section; the stack ends fringe by the same k\n",
                            fit.factor, s.pole_width, s.stack_length, fit.reach);
+    snippet += fmt::format("leakage: {{permeance: {:.4g}}}   # [H] the slots' share, from the FE energy\n", fit.leakage);
     fit.snippet = snippet;
     return fit;
 }
@@ -526,7 +566,10 @@ nlohmann::ordered_json fem_json(const FemCheck& c) {
                     {"force_worst_after", f.worst_after},
                     {"current_gain", derivatives_json(f.current_gain, "circuit", "circuit_exact")},
                     {"position_stiffness", derivatives_json(f.position_stiffness, "circuit", "circuit_exact")},
-                    {"leakage", "not fitted: slot leakage changes no force in the circuit model (docs/spec.md)"},
+                    {"leakage_permeance", f.leakage},
+                    {"energy_rms_before_leakage", f.energy_rms_before},
+                    {"energy_rms_after_leakage", f.energy_rms_after},
+                    {"leakage_energy_share_max", f.leakage_share},
                     {"snippet", f.snippet},
                     {"models_derived", f.models_derived}};
     }
@@ -603,7 +646,9 @@ std::string fem_table(const FemCheck& c) {
             out += fmt::format("    K_i along {}: fitted circuit {:.5g}, FE/circuit {:.4f}\n", d.dof, d.circuit, ratio(d.fe, d.circuit));
         for (const auto& d : f.position_stiffness)
             out += fmt::format("    K_x along {}: fitted circuit {:.5g}, FE/circuit {:.4f}\n", d.dof, d.circuit, ratio(d.fe, d.circuit));
-        out += "    slot leakage is not fitted: it changes no force in the circuit model\n";
+        out += fmt::format("    slot leakage P_L = {:.4g} H between neighbouring poles, from the FE energy (it changes no "
+                           "force): energy rms {:.3g} % without it, {:.3g} % with it; at most {:.3g} % of a point's energy\n",
+                           f.leakage, 100 * f.energy_rms_before, 100 * f.energy_rms_after, 100 * f.leakage_share);
         out += "    for the spec:\n";
         std::istringstream lines(f.snippet);
         for (std::string line; std::getline(lines, line);) out += "      " + line + "\n";

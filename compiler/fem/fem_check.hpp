@@ -66,7 +66,8 @@ struct Derivative {
 // The circuit terms (ir::Fringing, and ir::Iron's permeability and path when
 // the spec gives none) that make the circuit model match the FE forces best:
 // least squares over every point's force, a golden-section search over the
-// fringing factor k, re-deriving the model for each k.
+// fringing factor k, re-deriving the model for each k; then the slot leakage
+// from the energies.
 struct CircuitFit {
     bool iron_added = false;     // the spec has ideal iron: the FE's mu_r and a path from the geometry are added
     double path_length = 0;      // [m] at the pole's area, when iron_added
@@ -77,6 +78,11 @@ struct CircuitFit {
     double rms_before = 0, rms_after = 0;    // sqrt(sum (F_circ - F_FE)^2 / sum F_FE^2) over the points
     double worst_before = 0, worst_after = 0;  // largest | |F_circ|/|F_FE| - 1 | of the loaded points
     std::vector<Derivative> current_gain, position_stiffness;  // with the fitted model
+    // Slot leakage (ir::Leakage) from the FE energies the fitted circuit
+    // leaves over, by least squares (0 when none is left).
+    double leakage = 0;                                 // P_L [H]
+    double energy_rms_before = 0, energy_rms_after = 0;  // of the energy, relative, without and with P_L
+    double leakage_share = 0;                           // largest share of a point's FE energy in the leakage
     std::string snippet;         // YAML to paste into the spec
     std::size_t models_derived = 0;
 };

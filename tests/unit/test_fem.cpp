@@ -112,6 +112,22 @@ TEST_F(FemCheckTest, FittedFringingClosesTheForceGap) {
     EXPECT_NEAR(fit.reach, (2 * M_PI * 41e-3 / 8 - 20e-3) / 2, 1e-12);
 }
 
+// Slot leakage from the energy the fitted circuit leaves over, against the
+// textbook slot permeance mu0 L d/(3 s) (the coil's mmf grows along the slot
+// depth d; s the slot's width): between its values for the width at the
+// slot's middle (22.0 mm) and at the bore (12.2 mm), 1.17e-8 and 2.11e-8 H.
+// (Measured: 2.06e-8 H, energy rms 10.9 % -> 0.03 %.)
+TEST_F(FemCheckTest, SlotLeakageFromTheEnergyIsTheTextbooksSlotPermeance) {
+    ASSERT_TRUE(check_->fit.has_value());
+    const auto& fit = *check_->fit;
+    const double mu0 = 4e-7 * M_PI, stack = 24.55e-3, depth = 25e-3;
+    const double middle = 2 * M_PI * (41e-3 + depth / 2) / 8 - 20e-3, bore = 2 * M_PI * 41e-3 / 8 - 20e-3;
+    EXPECT_GT(fit.leakage, mu0 * stack * depth / (3 * middle));
+    EXPECT_LT(fit.leakage, 1.1 * mu0 * stack * depth / (3 * bore));
+    EXPECT_GT(fit.energy_rms_before, 0.03);
+    EXPECT_LT(fit.energy_rms_after, fit.energy_rms_before / 10);
+}
+
 TEST(FemCheck, RefusesASpecWithoutGeometry) {
     const auto actuator = spec::read_spec_text(R"(name: plain
 dofs: [x, y]
