@@ -10,6 +10,7 @@
 #include "emit/cxx_literals.hpp"
 #include "emit/template_renderer.hpp"
 #include "model/linearization_equations.hpp"
+#include "solve/bias/bias_bank.hpp"
 
 namespace ambc::emit {
 
@@ -55,7 +56,7 @@ GeneratedFile emit_bias_header(const model::MagneticModel& model, const solve::N
     std::vector<data> entries;
     std::vector<std::pair<std::uint64_t, std::size_t>> masks;
     std::size_t count = 0;
-    // Element flux densities per case, B = S V K W [c0; F/c0] (eq 38-39), for the saturating inverse.
+    // Each case's numbers come from solve/bias/bias_bank; here they are laid out.
     const Eigen::MatrixXd& S = result.flux_map.S;
     const auto rows = [](const std::vector<std::vector<double>>& matrix) {
         data list{data::type::list};
@@ -69,19 +70,7 @@ GeneratedFile emit_bias_header(const model::MagneticModel& model, const solve::N
     };
     for (const auto& c : result.cases) {
         if (!c.feasible) continue;
-        const Eigen::MatrixXd I = c.K * c.W;  // pole currents per column of W
-        std::vector<double> bias(sets);
-        std::vector<std::vector<double>> gain(sets, std::vector<double>(p));
-        std::uint64_t mask = 0;
-        for (int s : c.failed_sets) mask |= std::uint64_t{1} << s;
-        for (std::size_t s = 0; s < sets; ++s) {
-            const auto& first = a.coils.sets[s].members.front();
-            const bool failed = (mask >> s) & 1u;
-            const double sign = first.sign;
-            bias[s] = failed ? 0.0 : sign * I(first.pole, 0) * c.bias;
-            for (std::size_t k = 0; k < p; ++k)
-                gain[s][k] = failed ? 0.0 : first.sign * I(first.pole, static_cast<Eigen::Index>(k + 1)) / c.bias;
-        }
+        const solve::BiasBankEntry entry = solve::bias_bank_entry(a, nominal, S, c);
         std::string failed_text;
         for (int set : c.failed_sets) {
             failed_text += fmt::format("{}coil {} (pole", failed_text.empty() ? "" : ", ", set + 1);
@@ -89,26 +78,18 @@ GeneratedFile emit_bias_header(const model::MagneticModel& model, const solve::N
                 failed_text += fmt::format(" {}", a.poles[static_cast<std::size_t>(m.pole)].number);
             failed_text += ")";
         }
-        const Eigen::MatrixXd Y = S * nominal.V * I;  // elements x (p+1)
-        std::vector<double> flux_bias(static_cast<std::size_t>(Y.rows()));
-        std::vector<std::vector<double>> flux_gain(flux_bias.size(), std::vector<double>(p));
-        for (Eigen::Index e = 0; e < Y.rows(); ++e) {
-            flux_bias[static_cast<std::size_t>(e)] = Y(e, 0) * c.bias;
-            for (std::size_t k = 0; k < p; ++k)
-                flux_gain[static_cast<std::size_t>(e)][k] = Y(e, static_cast<Eigen::Index>(k + 1)) / c.bias;
-        }
         data d;
         d.set("index", std::to_string(count));
         d.set("failed", failed_text.empty() ? std::string("none") : failed_text);
-        d.set("mask", std::to_string(mask));
+        d.set("mask", std::to_string(entry.failed_mask));
         d.set("c0", scalar_literal(c.bias));
         d.set("capacity", scalar_literal(*c.load_capacity));
-        d.set("bias", braced_row(bias));
-        d.set("gain", rows(gain));
-        d.set("flux_bias", braced_row(flux_bias));
-        d.set("flux_gain", rows(flux_gain));
+        d.set("bias", braced_row(entry.coil_bias));
+        d.set("gain", rows(entry.coil_gain));
+        d.set("flux_bias", braced_row(entry.flux_bias));
+        d.set("flux_gain", rows(entry.flux_gain));
         entries.push_back(d);
-        masks.push_back({mask, count});
+        masks.push_back({entry.failed_mask, count});
         ++count;
     }
     data cases{data::type::list};
