@@ -1,7 +1,11 @@
-// ambc's generated radial8 arithmetic against its two peers, in one binary:
-// a hand-written evaluation (hand_radial8.hpp, the baseline) and SymPy's best
-// code generation (peers/radial8_sympy.hpp: cse + ccode, integer powers
-// expanded; regenerate with bench/peers/radial8_sympy.py). Every function is
+// ambc's generated radial8 arithmetic against its peers, in one binary: a
+// hand-written evaluation (hand_radial8.hpp, the baseline) and SymPy's code
+// generation in two forms (peers/radial8_sympy.hpp: cse + ccode, integer
+// powers expanded; regenerate with bench/peers/radial8_sympy.py): `sympy`
+// with the model in the independent currents, `sympy_pole_form` with it in
+// the pole currents and I = K i computed first (the 134-flop peer;
+// better for the force and the position Jacobian, worse where the chain rule
+// through K multiplies out). The peer to beat is the better of the two. Every function is
 // called through a pointer the optimiser cannot see through (no inlining into
 // the loop, no hoisting), inputs pass DoNotOptimize each iteration. Counters:
 // `flops` and `divisions` of one call, counted with flop_count::Counted.
@@ -108,6 +112,31 @@ struct Sympy {
     }
 };
 
+// The strongest SymPy peer: the model in the pole currents, I = K i first.
+template <typename T>
+struct SympyPoleForm {
+    static std::array<T, 2> force(const T* c, const T* q) {
+        std::array<T, 2> f;
+        sympy_radial8_pole_form::force(c, q, f.data());
+        return f;
+    }
+    static std::array<std::array<T, m>, 2> current_jacobian(const T* c, const T* q) {
+        std::array<std::array<T, m>, 2> j;
+        sympy_radial8_pole_form::force_current_jacobian(c, q, reinterpret_cast<T(*)[m]>(j.data()));
+        return j;
+    }
+    static std::array<std::array<T, 2>, 2> position_jacobian(const T* c, const T* q) {
+        std::array<std::array<T, 2>, 2> j;
+        sympy_radial8_pole_form::force_position_jacobian(c, q, reinterpret_cast<T(*)[2]>(j.data()));
+        return j;
+    }
+    static std::array<std::array<std::array<T, m>, m>, 2> matrices(const T* q) {
+        std::array<std::array<std::array<T, m>, m>, 2> x;
+        sympy_radial8_pole_form::force_matrices(q, reinterpret_cast<T(*)[m][m]>(x.data()));
+        return x;
+    }
+};
+
 // The operating point: currents of a few amperes, the rotor off centre.
 const double currents[m] = {1.3, -0.7, 2.1, 0.4, -1.6, 0.9, 1.1};
 const double position[2] = {1.2e-4, -2.3e-4};
@@ -185,11 +214,13 @@ void run(benchmark::State& state, Function f) {
 
 void hand(benchmark::State& state, Function f) { run<Hand>(state, f); }
 void sympy(benchmark::State& state, Function f) { run<Sympy>(state, f); }
+void sympy_pole_form(benchmark::State& state, Function f) { run<SympyPoleForm>(state, f); }
 void ambc(benchmark::State& state, Function f) { run<Ambc>(state, f); }
 
 #define AMBC_PEERS(function)                                    \
     BENCHMARK_CAPTURE(hand, function, Function::function);     \
     BENCHMARK_CAPTURE(sympy, function, Function::function);    \
+    BENCHMARK_CAPTURE(sympy_pole_form, function, Function::function); \
     BENCHMARK_CAPTURE(ambc, function, Function::function)
 
 AMBC_PEERS(force);

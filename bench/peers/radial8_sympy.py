@@ -8,6 +8,16 @@ dg_j/dq_k A/(2 mu0) B_j^2, eq 13), differentiated by SymPy, then SymPy's best
 C output: cse() over each function's outputs and integer powers expanded into
 multiplications (create_expand_pow_optimization; negative ones as 1/(x*x)).
 
+Two forms, both in the header:
+- sympy_radial8: the model in the independent currents (I = K i inside the
+  expressions). SymPy distributes K's float coefficients over the node
+  potential's sum, so cse cannot share u: 508 flops for the force.
+- sympy_radial8_pole_form: the model in the pole currents I_j as SymPy
+  symbols, I = K i computed first (as the hand-written code does), then the
+  cse'd expressions; derivatives in i by the chain rule through K. This is
+  the issue's strongest peer (132 operations, 17 divisions by count_ops for
+  the force alone, against the issue's 134 and 15).
+
 K is read from the checked-in generated/radial8/radial8.hpp, so both sides
 evaluate the same independent currents.
 
@@ -48,9 +58,34 @@ def model():
     return K, i, (x, y), gaps, F, mu0
 
 
-def c_function(name, signature, outputs, expand):
+def pole_form_model():
+    K = read_k()
+    n, m = len(K), len(K[0])
+    g0, A, N = sp.Rational(1, 1000), sp.Float("4.91e-4", 17), 200
+    mu0 = 4 * sp.pi / 10**7
+    I = sp.symbols(f"I[0:{n}]", real=True)
+    x, y = sp.symbols("x y", real=True)
+    theta = [2 * sp.pi * j / n for j in range(n)]
+    gaps = [g0 - x * sp.cos(t) - y * sp.sin(t) for t in theta]
+    P = [A / g for g in gaps]
+    u = sum(P[k] * N * I[k] for k in range(n)) / sum(P)
+    B = [mu0 * (N * I[j] - u) / gaps[j] for j in range(n)]
+    F = [-sum(sp.diff(gaps[j], q) * A / (2 * mu0) * B[j] ** 2 for j in range(n)) for q in (x, y)]
+    return K, I, (x, y), F
+
+
+def pole_currents_lines(K):
+    """I = K i, written as an engineer would: one signed sum per pole."""
+    lines = [f"    T I[{len(K)}];"]
+    for j, row in enumerate(K):
+        terms = [f"{v!r}*c[{k}]" for k, v in enumerate(row) if v != 0.0]
+        lines.append(f"    I[{j}] = {' + '.join(terms)};")
+    return lines
+
+
+def c_function(name, signature, outputs, expand, prologue=()):
     replacements, reduced = sp.cse([o for _, o in outputs], optimizations="basic")
-    lines = ["template <typename T>", f"inline void {name}({signature}) {{"]
+    lines = ["template <typename T>", f"inline void {name}({signature}) {{", *prologue]
     for symbol, value in replacements:
         lines.append(f"    const T {symbol} = {sp.ccode(expand(value))};")
     for (target, _), value in zip(outputs, reduced):
@@ -86,8 +121,47 @@ def main():
         c_function("force_matrices", "const T* q, T (*x)[7][7]", xm, expand),
         "}  // namespace sympy_radial8",
         "",
+        *pole_form(expand),
     ]
     sys.stdout.write("\n".join(out))
+
+
+def pole_form(expand):
+    K, I, q, F = pole_form_model()
+    n, m = len(K), len(K[0])
+    qargs = {q[0]: sp.Symbol("q[0]"), q[1]: sp.Symbol("q[1]")}
+
+    def prepare(e):
+        return sp.N(e.subs(qargs), 17)
+
+    def through_k(dF):  # d/di_c = sum_j K_jc d/dI_j
+        return [sum(sp.Float(K[j][c], 17) * dF[j] for j in range(n) if K[j][c] != 0.0) for c in range(m)]
+
+    prologue = pole_currents_lines(K)
+    force = [(f"f[{k}]", prepare(F[k])) for k in range(2)]
+    jc = []
+    for k in range(2):
+        per_current = through_k([sp.diff(F[k], I[j]) for j in range(n)])
+        jc += [(f"j[{k}][{c}]", prepare(per_current[c])) for c in range(m)]
+    jq = [(f"j[{k}][{l}]", prepare(sp.diff(F[k], q[l]))) for k in range(2) for l in range(2)]
+    # X_k = K' H_k K / 2 with H_k the Hessian of F_k in the pole currents (constant in I).
+    xm = []
+    for k in range(2):
+        H = [[sp.diff(F[k], I[a], I[b]) / 2 for b in range(n)] for a in range(n)]
+        HK = [[sum(sp.Float(K[b][c], 17) * H[a][b] for b in range(n) if K[b][c] != 0.0) for c in range(m)]
+              for a in range(n)]
+        xm += [(f"x[{k}][{r}][{c}]", prepare(sum(sp.Float(K[a][r], 17) * HK[a][c] for a in range(n) if K[a][r] != 0.0)))
+               for r in range(m) for c in range(m)]
+    return [
+        "// The pole-current form: I = K i first, then the cse'd model in I.",
+        "namespace sympy_radial8_pole_form {",
+        c_function("force", "const T* c, const T* q, T* f", force, expand, prologue),
+        c_function("force_current_jacobian", "const T* c, const T* q, T (*j)[7]", jc, expand, prologue),
+        c_function("force_position_jacobian", "const T* c, const T* q, T (*j)[2]", jq, expand, prologue),
+        c_function("force_matrices", "const T* q, T (*x)[7][7]", xm, expand),
+        "}  // namespace sympy_radial8_pole_form",
+        "",
+    ]
 
 
 if __name__ == "__main__":
