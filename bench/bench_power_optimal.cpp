@@ -1,7 +1,7 @@
 // The emitted power-optimal inverse of radial8_power: currents_optimal(force)
 // per call, beside the base header's force() (the baseline, same run), beside
-// the previous version of the look-up (a copy below, same table, same
-// forces) and beside solving eq 14 online by Newton; and building the
+// the previous version of each look-up (copies below, same tables, same
+// forces: read the ratios *Previous / * of one run) and beside solving eq 14 online by Newton; and building the
 // table at 360 angles × 100 magnitudes (CVODE continuation + Newton + KKT
 // derivatives); and the flux-limited table's look-up and build.
 //
@@ -84,46 +84,45 @@ void BM_BuildFluxLimitedTable(benchmark::State& state) {
 }
 BENCHMARK(BM_BuildFluxLimitedTable)->Unit(benchmark::kMillisecond)->Iterations(2);
 
-// The previous emitted look-up, verbatim: diamond angle by nested branches
-// (time depending on the force's quadrant), the magnitude divided by the
-// step, indices converted straight to std::size_t.
+// The previous emitted look-ups, verbatim (ambc/interpolation.hpp and the
+// template at 776a838): 16 products of the Hermite weights, each added into
+// out[] in turn (a chain of 16 additions per output), the flux-limited
+// look-up's 16 Lagrange products likewise, and the base header's dense K_coils
+// products for the currents the table does not hold.
 namespace previous {
 
-template <typename T>
-T diamond_angle(T y, T x) {
-    if (y >= T(0)) {
-        if (x >= T(0)) {
-            const T sum = x + y;
-            return sum > T(0) ? y / sum : T(0);
-        }
-        return T(1) - x / (y - x);
-    }
-    if (x < T(0)) return T(2) - y / (-x - y);
-    return T(3) + x / (x - y);
+using ambc::detail::cell_index;
+using ambc::detail::diamond_angle;
+using ambc::detail::hermite_weights;
+
+template <typename T, std::size_t Sets>
+void accumulate(T* out, const T* entry, T weight) {
+    for (std::size_t c = 0; c < Sets; ++c) out[c] += weight * entry[c];
 }
 
 template <typename T, std::size_t Sets, std::size_t Angles, std::size_t Magnitudes>
 std::array<T, Sets> hermite_polar(const std::array<T, Angles * Magnitudes * 4 * Sets>& table, T step, T f1, T f2) {
-    constexpr T cells_per_quadrant = T(Angles / 4);
+    constexpr std::size_t A = Angles, M = Magnitudes, S = Sets;
+    const T cells_per_quadrant = T(A / 4);
     T u = diamond_angle(f2, f1) * cells_per_quadrant;
     if (!(u > T(0))) u = T(0);
-    std::size_t a = static_cast<std::size_t>(u);
-    if (a > Angles - 1) a = Angles - 1;
-    const std::size_t a1 = a + 1 == Angles ? 0 : a + 1;
-    T v = std::sqrt(f1 * f1 + f2 * f2) / step;
+    std::size_t a = cell_index(u);
+    if (a > A - 1) a = A - 1;
+    const std::size_t a1 = a + 1 == A ? 0 : a + 1;
+    T v = std::sqrt(f1 * f1 + f2 * f2) * (T(1) / step);
     if (!(v > T(0))) v = T(0);
-    if (v > T(Magnitudes - 1)) v = T(Magnitudes - 1);
-    std::size_t m = static_cast<std::size_t>(v);
-    if (m > Magnitudes - 2) m = Magnitudes - 2;
-    const auto wr = ambc::detail::hermite_weights(v - static_cast<T>(m));
-    const auto wt = ambc::detail::hermite_weights(u - static_cast<T>(a));
+    if (v > T(M - 1)) v = T(M - 1);
+    std::size_t m = cell_index(v);
+    if (m > M - 2) m = M - 2;
+    const auto wr = hermite_weights(v - static_cast<T>(m));
+    const auto wt = hermite_weights(u - static_cast<T>(a));
     std::array<T, Sets> out{};
     const auto corner = [&](std::size_t angle, std::size_t magnitude, T r_value, T r_slope, T t_value, T t_slope) {
-        const T* node = table.data() + (angle * Magnitudes + magnitude) * 4 * Sets;
-        ambc::detail::accumulate(out, node, r_value * t_value);
-        ambc::detail::accumulate(out, node + Sets, r_slope * t_value);
-        ambc::detail::accumulate(out, node + 2 * Sets, r_value * t_slope);
-        ambc::detail::accumulate(out, node + 3 * Sets, r_slope * t_slope);
+        const T* node = table.data() + (angle * M + magnitude) * 4 * S;
+        accumulate<T, Sets>(out.data(), node, r_value * t_value);
+        accumulate<T, Sets>(out.data(), node + S, r_slope * t_value);
+        accumulate<T, Sets>(out.data(), node + 2 * S, r_value * t_slope);
+        accumulate<T, Sets>(out.data(), node + 3 * S, r_slope * t_slope);
     };
     corner(a, m, wr.value0, wr.slope0, wt.value0, wt.slope0);
     corner(a, m + 1, wr.value1, wr.slope1, wt.value0, wt.slope0);
@@ -132,19 +131,121 @@ std::array<T, Sets> hermite_polar(const std::array<T, Angles * Magnitudes * 4 * 
     return out;
 }
 
+template <typename T>
+r8::Currents<T> currents_optimal(const r8::Position<T>& force) {
+    const auto f = ambc::sanitized_request(force, T(1e30));
+    return previous::hermite_polar<T, r8::current_count, po::angle_count, po::magnitude_count>(
+        po::table<T>, po::force_max<T> / static_cast<T>(po::magnitude_count - 1), f[0], f[1]);
+}
+
+template <typename T, std::size_t Sets, std::size_t Nodes, std::size_t Magnitudes, std::size_t Segments, std::size_t Buckets>
+std::array<T, Sets> capacity_polar(const std::array<T, Nodes * Magnitudes * Sets>& table, const std::array<T, Nodes>& capacity,
+                                   const ambc::CapacitySegments<T, Segments, Buckets>& segments, T f1, T f2) {
+    constexpr std::size_t N = Nodes, M = Magnitudes, G = Segments, B = Buckets;
+    T d = diamond_angle(f2, f1);
+    if (d < segments.start[0]) d += T(4);
+    const T buckets_per_unit = T(B) / T(4);
+    T b = (d - segments.start[0]) * buckets_per_unit;
+    if (!(b > T(0))) b = T(0);
+    std::size_t bucket = cell_index(b);
+    if (bucket > B - 1) bucket = B - 1;
+    std::size_t g = segments.bucket[bucket];
+    while (g + 1 < G && d >= segments.start[g + 1]) ++g;
+    const auto a = ambc::detail::lagrange_stencil((d - segments.start[g]) * segments.cells_per_unit[g], segments.cells[g]);
+    std::size_t node[4];
+    T c = T(0);
+    for (std::size_t q = 0; q < 4; ++q) {
+        std::size_t n = segments.first_node[g] + a.first + q;
+        node[q] = n >= N ? n - N : n;
+        c += a.weight[q] * capacity[node[q]];
+    }
+    const auto m = ambc::detail::capacity_stencil<T, Magnitudes>(std::sqrt(f1 * f1 + f2 * f2), c);
+    std::array<T, Sets> out{};
+    for (std::size_t q = 0; q < 4; ++q)
+        for (std::size_t r = 0; r < 4; ++r)
+            accumulate<T, Sets>(out.data(), table.data() + (node[q] * M + m.first + r) * Sets, a.weight[q] * m.weight[r]);
+    return out;
+}
+
+template <typename T>
+r8::CoilCurrents<T> flux_limited_coil_currents(const r8::Position<T>& force) {
+    namespace fl = po::flux_limited;
+    const auto f = ambc::sanitized_request(force, T(1e30));
+    return previous::capacity_polar<T, r8::coil_count, fl::node_count, fl::magnitude_count, fl::segment_count, 256>(
+        fl::table<T>, fl::capacity_at_node<T>, fl::segments<T>, f[0], f[1]);
+}
+
 }  // namespace previous
 
 void BM_CurrentsOptimalPrevious(benchmark::State& state) {
     const auto forces = sample_forces();
-    const double step = po::force_max<double> / static_cast<double>(po::magnitude_count - 1);
     std::size_t k = 0;
-    for (auto _ : state) {
-        const auto& f = forces[k++ & (sample_count - 1)];
-        benchmark::DoNotOptimize(previous::hermite_polar<double, r8::current_count, po::angle_count, po::magnitude_count>(
-            po::table<double>, step, f[0], f[1]));
-    }
+    for (auto _ : state) benchmark::DoNotOptimize(previous::currents_optimal(forces[k++ & (sample_count - 1)]));
 }
 BENCHMARK(BM_CurrentsOptimalPrevious);
+
+void BM_CoilCurrentsOptimalPrevious(benchmark::State& state) {
+    const auto forces = sample_forces();
+    std::size_t k = 0;
+    for (auto _ : state)
+        benchmark::DoNotOptimize(r8::coil_currents(previous::currents_optimal(forces[k++ & (sample_count - 1)])));
+}
+BENCHMARK(BM_CoilCurrentsOptimalPrevious);
+
+void BM_CurrentsFluxLimitedPrevious(benchmark::State& state) {
+    auto forces = sample_forces();
+    for (auto& f : forces) {
+        f[0] *= 1.7;
+        f[1] *= 1.7;
+    }
+    std::size_t k = 0;
+    for (auto _ : state)
+        benchmark::DoNotOptimize(
+            r8::independent_currents(previous::flux_limited_coil_currents(forces[k++ & (sample_count - 1)])));
+}
+BENCHMARK(BM_CurrentsFluxLimitedPrevious);
+
+// Latency: each force depends on the previous call's currents (times zero),
+// so that calls cannot overlap, as in a control loop that makes one call per
+// sample; the runs above measure throughput (independent calls overlap).
+template <typename LookUp>
+void run_dependent(benchmark::State& state, double scale, LookUp&& look_up) {
+    auto forces = sample_forces();
+    for (auto& f : forces) {
+        f[0] *= scale;
+        f[1] *= scale;
+    }
+    std::size_t k = 0;
+    double carry = 0;
+    for (auto _ : state) {
+        auto f = forces[k++ & (sample_count - 1)];
+        f[0] += carry;
+        carry = look_up(f)[0] * 0.0;
+        benchmark::DoNotOptimize(carry);
+    }
+}
+
+void BM_CurrentsOptimalLatency(benchmark::State& state) {
+    run_dependent(state, 1.0, [](const r8::Position<double>& f) { return po::currents_optimal(f); });
+}
+BENCHMARK(BM_CurrentsOptimalLatency);
+
+void BM_CurrentsOptimalLatencyPrevious(benchmark::State& state) {
+    run_dependent(state, 1.0, [](const r8::Position<double>& f) { return previous::currents_optimal(f); });
+}
+BENCHMARK(BM_CurrentsOptimalLatencyPrevious);
+
+void BM_CurrentsFluxLimitedLatency(benchmark::State& state) {
+    run_dependent(state, 1.7, [](const r8::Position<double>& f) { return po::flux_limited::currents(f); });
+}
+BENCHMARK(BM_CurrentsFluxLimitedLatency);
+
+void BM_CurrentsFluxLimitedLatencyPrevious(benchmark::State& state) {
+    run_dependent(state, 1.7, [](const r8::Position<double>& f) {
+        return r8::independent_currents(previous::flux_limited_coil_currents(f));
+    });
+}
+BENCHMARK(BM_CurrentsFluxLimitedLatencyPrevious);
 
 void BM_CurrentsOptimalFloat(benchmark::State& state) {
     const auto forces = sample_forces();
@@ -156,6 +257,15 @@ void BM_CurrentsOptimalFloat(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_CurrentsOptimalFloat);
+
+void BM_CurrentsOptimalFloatPrevious(benchmark::State& state) {
+    const auto forces = sample_forces();
+    std::array<r8::Position<float>, sample_count> f{};
+    for (std::size_t i = 0; i < sample_count; ++i) f[i] = {{static_cast<float>(forces[i][0]), static_cast<float>(forces[i][1])}};
+    std::size_t k = 0;
+    for (auto _ : state) benchmark::DoNotOptimize(previous::currents_optimal<float>(f[k++ & (sample_count - 1)]));
+}
+BENCHMARK(BM_CurrentsOptimalFloatPrevious);
 
 // Baseline: the base header's straight-line force() at the nominal position.
 void BM_BaseForce(benchmark::State& state) {

@@ -67,17 +67,7 @@ constexpr std::size_t cell_index(T v) noexcept {
     return static_cast<std::size_t>(static_cast<int>(v));
 }
 
-template <typename T, typename Sets>
-constexpr void accumulate(T* out, const T* entry, T weight, Sets sets) noexcept {
-    for (std::size_t c = 0; c < static_cast<std::size_t>(sets); ++c) out[c] += weight * entry[c];
-}
-
-template <typename T, std::size_t N>
-constexpr void accumulate(std::array<T, N>& out, const T* entry, T weight) noexcept {
-    detail::accumulate(out.data(), entry, weight, Fixed<N>{});
-}
-
-// The line layout's look-up into out[0 .. sets) (zeroed first); nodes >= 2.
+// The line layout's look-up into out[0 .. sets); nodes >= 2.
 template <typename T, typename Sets, typename Nodes>
 constexpr void hermite_line(const T* table, Sets sets, Nodes nodes, T x_min, T step, T x, T* out) noexcept {
     const std::size_t last = static_cast<std::size_t>(nodes) - 1;
@@ -87,16 +77,13 @@ constexpr void hermite_line(const T* table, Sets sets, Nodes nodes, T x_min, T s
     std::size_t m = detail::cell_index(v);
     if (m > last - 1) m = last - 1;
     const auto w = detail::hermite_weights(v - static_cast<T>(m));
-    for (std::size_t c = 0; c < static_cast<std::size_t>(sets); ++c) out[c] = T(0);
-    const std::size_t per_node = 2 * static_cast<std::size_t>(sets);
-    const T* node = table + m * per_node;
-    detail::accumulate(out, node, w.value0, sets);
-    detail::accumulate(out, node + static_cast<std::size_t>(sets), w.slope0, sets);
-    detail::accumulate(out, node + per_node, w.value1, sets);
-    detail::accumulate(out, node + per_node + static_cast<std::size_t>(sets), w.slope1, sets);
+    const std::size_t S = static_cast<std::size_t>(sets);
+    const T* node = table + m * 2 * S;
+    for (std::size_t c = 0; c < S; ++c)
+        out[c] = (w.value0 * node[c] + w.slope0 * node[S + c]) + (w.value1 * node[2 * S + c] + w.slope1 * node[3 * S + c]);
 }
 
-// The polar layout's look-up into out[0 .. sets) (zeroed first); angles a
+// The polar layout's look-up into out[0 .. sets); angles a
 // multiple of 4, magnitudes >= 2.
 template <typename T, typename Sets, typename Angles, typename Magnitudes>
 inline void hermite_polar(const T* table, Sets sets, Angles angles, Magnitudes magnitudes, T step, T f1, T f2,
@@ -118,18 +105,23 @@ inline void hermite_polar(const T* table, Sets sets, Angles angles, Magnitudes m
 
     const auto wr = detail::hermite_weights(v - static_cast<T>(m));
     const auto wt = detail::hermite_weights(u - static_cast<T>(a));
-    for (std::size_t c = 0; c < S; ++c) out[c] = T(0);
-    const auto corner = [&](std::size_t angle, std::size_t magnitude, T r_value, T r_slope, T t_value, T t_slope) {
-        const T* node = table + (angle * M + magnitude) * 4 * S;
-        detail::accumulate(out, node, r_value * t_value, sets);
-        detail::accumulate(out, node + S, r_slope * t_value, sets);
-        detail::accumulate(out, node + 2 * S, r_value * t_slope, sets);
-        detail::accumulate(out, node + 3 * S, r_slope * t_slope, sets);
-    };
-    corner(a, m, wr.value0, wr.slope0, wt.value0, wt.slope0);
-    corner(a, m + 1, wr.value1, wr.slope1, wt.value0, wt.slope0);
-    corner(a1, m, wr.value0, wr.slope0, wt.value1, wt.slope1);
-    corner(a1, m + 1, wr.value1, wr.slope1, wt.value1, wt.slope1);
+    // The bicubic as two cubics: along the angle at both magnitude nodes (the
+    // value and its d/ds), then along the magnitude. Each output is its own
+    // short sum (no chain of 16 additions through out[]), the angle nodes'
+    // two blocks of 8 vectors (nodes m and m + 1 are adjacent) are read
+    // straight through, and 8 weights stay in registers where 16 products
+    // of them would not.
+    const T* p = table + (a * M + m) * 4 * S;   // angle node a: v, ds, dD, cross at m, then at m + 1
+    const T* q = table + (a1 * M + m) * 4 * S;  // angle node a + 1
+    for (std::size_t c = 0; c < S; ++c) {
+        const T value0 = (wt.value0 * p[c] + wt.slope0 * p[2 * S + c]) + (wt.value1 * q[c] + wt.slope1 * q[2 * S + c]);
+        const T slope0 = (wt.value0 * p[S + c] + wt.slope0 * p[3 * S + c]) + (wt.value1 * q[S + c] + wt.slope1 * q[3 * S + c]);
+        const T value1 =
+            (wt.value0 * p[4 * S + c] + wt.slope0 * p[6 * S + c]) + (wt.value1 * q[4 * S + c] + wt.slope1 * q[6 * S + c]);
+        const T slope1 =
+            (wt.value0 * p[5 * S + c] + wt.slope0 * p[7 * S + c]) + (wt.value1 * q[5 * S + c] + wt.slope1 * q[7 * S + c]);
+        out[c] = (wr.value0 * value0 + wr.slope0 * slope0) + (wr.value1 * value1 + wr.slope1 * slope1);
+    }
 }
 
 }  // namespace detail
@@ -221,7 +213,7 @@ constexpr void segment_buckets(const T* start, std::size_t segments, std::size_t
     }
 }
 
-// The flux-limited polar look-up into out[0 .. sets) (zeroed first); returns
+// The flux-limited polar look-up into out[0 .. sets); returns
 // the capacity of the force's direction.
 template <typename T, typename Sets, typename Nodes, typename Magnitudes, typename Segments, typename Buckets>
 inline T capacity_polar(const T* table, Sets sets, Nodes nodes, Magnitudes magnitudes, const T* capacity,
@@ -248,14 +240,21 @@ inline T capacity_polar(const T* table, Sets sets, Nodes nodes, Magnitudes magni
         c += a.weight[q] * capacity[node[q]];
     }
     const auto m = detail::capacity_stencil(std::sqrt(f1 * f1 + f2 * f2), c, magnitudes);
-    for (std::size_t k = 0; k < S; ++k) out[k] = T(0);
-    for (std::size_t q = 0; q < 4; ++q)
-        for (std::size_t r = 0; r < 4; ++r)
-            detail::accumulate(out, table + (node[q] * M + m.first + r) * S, a.weight[q] * m.weight[r], sets);
+    // Along each angle node's row (four adjacent magnitudes), then across the
+    // four rows: short sums per output, 8 weights, not 16 products of them.
+    const T* row[4];
+    for (std::size_t q = 0; q < 4; ++q) row[q] = table + (node[q] * M + m.first) * S;
+    for (std::size_t k = 0; k < S; ++k) {
+        T along[4];
+        for (std::size_t q = 0; q < 4; ++q)
+            along[q] = (m.weight[0] * row[q][k] + m.weight[1] * row[q][S + k]) +
+                       (m.weight[2] * row[q][2 * S + k] + m.weight[3] * row[q][3 * S + k]);
+        out[k] = (a.weight[0] * along[0] + a.weight[1] * along[1]) + (a.weight[2] * along[2] + a.weight[3] * along[3]);
+    }
     return c;
 }
 
-// The flux-limited line look-up into out[0 .. sets) (zeroed first); returns
+// The flux-limited line look-up into out[0 .. sets); returns
 // the capacity of the force's direction.
 template <typename T, typename Sets, typename Magnitudes>
 inline T capacity_line(const T* table, Sets sets, Magnitudes magnitudes, const T* capacity, T f, T* out) noexcept {
@@ -263,8 +262,9 @@ inline T capacity_line(const T* table, Sets sets, Magnitudes magnitudes, const T
     const T c = capacity[node];
     const auto m = detail::capacity_stencil(f < T(0) ? -f : f, c, magnitudes);
     const std::size_t M = static_cast<std::size_t>(magnitudes), S = static_cast<std::size_t>(sets);
-    for (std::size_t k = 0; k < S; ++k) out[k] = T(0);
-    for (std::size_t r = 0; r < 4; ++r) detail::accumulate(out, table + (node * M + m.first + r) * S, m.weight[r], sets);
+    const T* row = table + (node * M + m.first) * S;
+    for (std::size_t k = 0; k < S; ++k)
+        out[k] = (m.weight[0] * row[k] + m.weight[1] * row[S + k]) + (m.weight[2] * row[2 * S + k] + m.weight[3] * row[3 * S + k]);
     return c;
 }
 
