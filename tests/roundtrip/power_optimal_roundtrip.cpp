@@ -139,4 +139,55 @@ TEST(PowerOptimalRoundTrip, FluxLimitedEightPoleReachesItsCapacityWithinATenthOf
     for (std::size_t c = 0; c < r8::coil_count; ++c) EXPECT_NEAR(static_cast<double>(i_f[c]), i_d[c], 1e-4);
 }
 
+// coil_currents_of() and independent_currents_of() write K_coils out over its
+// nonzero entries: the same numbers as the base header's dense
+// coil_currents() and independent_currents(), bit for bit (no contraction to
+// fused multiply-adds: -ffp-contract=off, as ambc builds), for a Gram-Schmidt
+// K_coils (radial8_power) and a selection with a failed coil (radial8_fail8_power).
+template <typename T, typename Ns, typename Po>
+void expect_sparse_products_exact() {
+    typename Ns::template Currents<T> i{};
+    typename Ns::template CoilCurrents<T> c{};
+    for (int trial = 0; trial < 50; ++trial) {
+        for (std::size_t k = 0; k < i.size(); ++k) i[k] = static_cast<T>(std::sin(1.3 * trial + 0.7 * static_cast<double>(k)) * 3);
+        for (std::size_t k = 0; k < c.size(); ++k) c[k] = static_cast<T>(std::cos(0.9 * trial - 1.1 * static_cast<double>(k)) * 2);
+        const auto sparse_coils = Po::coil_currents_of(i), dense_coils = Ns::coil_currents(i);
+        for (std::size_t k = 0; k < c.size(); ++k) EXPECT_EQ(sparse_coils[k], dense_coils[k]) << "coil " << k;
+        const auto sparse_hat = Po::independent_currents_of(c), dense_hat = Ns::independent_currents(c);
+        for (std::size_t k = 0; k < i.size(); ++k) EXPECT_EQ(sparse_hat[k], dense_hat[k]) << "current " << k;
+    }
+}
+
+#define AMBC_SPARSE_API(ns)                                                                                         \
+    struct ns##_api {                                                                                               \
+        template <typename T>                                                                                       \
+        using Currents = ambc::ns::Currents<T>;                                                                     \
+        template <typename T>                                                                                       \
+        using CoilCurrents = ambc::ns::CoilCurrents<T>;                                                             \
+        template <typename T>                                                                                       \
+        static auto coil_currents(const Currents<T>& i) { return ambc::ns::coil_currents<T>(i); }                   \
+        template <typename T>                                                                                       \
+        static auto independent_currents(const CoilCurrents<T>& c) { return ambc::ns::independent_currents<T>(c); } \
+    };                                                                                                              \
+    struct ns##_po {                                                                                                \
+        template <typename T>                                                                                       \
+        static auto coil_currents_of(const ambc::ns::Currents<T>& i) {                                              \
+            return ambc::ns::power_optimal::coil_currents_of<T>(i);                                                 \
+        }                                                                                                           \
+        template <typename T>                                                                                       \
+        static auto independent_currents_of(const ambc::ns::CoilCurrents<T>& c) {                                   \
+            return ambc::ns::power_optimal::independent_currents_of<T>(c);                                          \
+        }                                                                                                           \
+    };
+AMBC_SPARSE_API(radial8_power)
+AMBC_SPARSE_API(radial8_fail8_power)
+#undef AMBC_SPARSE_API
+
+TEST(PowerOptimalRoundTrip, SparseCoilProductsAreTheDenseOnesExactly) {
+    expect_sparse_products_exact<double, radial8_power_api, radial8_power_po>();
+    expect_sparse_products_exact<float, radial8_power_api, radial8_power_po>();
+    expect_sparse_products_exact<double, radial8_fail8_power_api, radial8_fail8_power_po>();
+    expect_sparse_products_exact<float, radial8_fail8_power_api, radial8_fail8_power_po>();
+}
+
 }  // namespace
