@@ -95,20 +95,24 @@ KktNewtonResult kkt_newton(const KktConditions& conditions, const VectorXd& forc
     double current = settings.measure(r, z);
     for (int iteration = 0; iteration < settings.max_iterations; ++iteration) {
         if (!(current > settings.stop_at)) break;
-        MatrixXd j;
-        conditions.evaluate(force, z, nullptr, &j);
         VectorXd step;
-        switch (settings.solve) {
-        case KktSolve::lu:
-        case KktSolve::equilibrated_lu: {
-            const EquilibratedLu lu(j);
-            if (lu.rcond() < fold_rcond) return {KktNewtonOutcome::singular, current};
-            step = settings.solve == KktSolve::lu ? VectorXd(j.partialPivLu().solve(r)) : lu.solve(r);
-            break;
-        }
-        case KktSolve::least_squares:
-            step = j.completeOrthogonalDecomposition().solve(r);
-            break;
+        if (settings.chord) {
+            step = settings.chord->solve(r);
+        } else {
+            MatrixXd j;
+            conditions.evaluate(force, z, nullptr, &j);
+            switch (settings.solve) {
+            case KktSolve::lu:
+            case KktSolve::equilibrated_lu: {
+                const EquilibratedLu lu(j);
+                if (lu.rcond() < fold_rcond) return {KktNewtonOutcome::singular, current};
+                step = settings.solve == KktSolve::lu ? VectorXd(j.partialPivLu().solve(r)) : lu.solve(r);
+                break;
+            }
+            case KktSolve::least_squares:
+                step = j.completeOrthogonalDecomposition().solve(r);
+                break;
+            }
         }
         VectorXd trial = z - step;
         VectorXd r_trial;
@@ -120,7 +124,8 @@ KktNewtonResult kkt_newton(const KktConditions& conditions, const VectorXd& forc
         r = std::move(r_trial);
         if (measured < settings.converged_below) return {KktNewtonOutcome::converged, measured};
         if (settings.stall_ratio > 0 && iteration >= 2 && measured > settings.stall_ratio * current)
-            return {KktNewtonOutcome::not_converged, measured};
+            return {measured <= settings.accept_at_most ? KktNewtonOutcome::converged : KktNewtonOutcome::not_converged,
+                    measured};
         current = measured;
     }
     return {current <= settings.accept_at_most ? KktNewtonOutcome::converged : KktNewtonOutcome::not_converged, current};
@@ -235,21 +240,17 @@ VectorXd second_sensitivity(const PowerOptimalProblem& p, const EquilibratedLu& 
 std::optional<OptimalPoint> chord_correct(const PowerOptimalProblem& p, const EquilibratedLu& lu, const VectorXd& force,
                                           const VectorXd& start) {
     const Eigen::Index s = p.set_count(), k = p.dof_count();
-    const KktConditions conditions{p, nullptr, no_rows_held};
-    VectorXd z = start, r;
-    conditions.evaluate(force, z, &r, nullptr);
-    double current = relative_measure(p, force, r, z.head(s));
-    for (int step = 0; step < 12 && current > corrected; ++step) {
-        VectorXd trial = z - lu.solve(r), r_trial;
-        conditions.evaluate(force, trial, &r_trial, nullptr);
-        const double measured = relative_measure(p, force, r_trial, trial.head(s));
-        if (!(measured < current)) break;
-        z = std::move(trial);
-        r = std::move(r_trial);
-        current = measured;
-    }
-    if (!(current <= acceptable)) return std::nullopt;
-    return OptimalPoint{force, z.head(s), z.tail(k), current};
+    VectorXd z = start;
+    KktNewtonSettings settings;
+    settings.max_iterations = 12;
+    settings.chord = &lu;
+    settings.measure = [&](const VectorXd& r, const VectorXd& at) { return relative_measure(p, force, r, at.head(s)); };
+    settings.stop_at = corrected;
+    settings.only_improving_below = std::numeric_limits<double>::infinity();  // a chord step that does not help ends it
+    settings.accept_at_most = acceptable;
+    const KktNewtonResult result = kkt_newton(KktConditions{p, nullptr, no_rows_held}, force, z, settings);
+    if (result.outcome != KktNewtonOutcome::converged) return std::nullopt;
+    return OptimalPoint{force, z.head(s), z.tail(k), result.measure};
 }
 
 }  // namespace ambc::solve

@@ -58,9 +58,14 @@ struct KktNewtonSettings {
     // iteration) once the measure is below this.
     double only_improving_below = -std::numeric_limits<double>::infinity();
     // > 0: from the third step on, a step that leaves more than this fraction
-    // of the measure ends the iteration unconverged (past a fold Newton stalls).
+    // of the measure ends the iteration, unconverged unless the measure is
+    // already at most accept_at_most (past a fold Newton stalls).
     double stall_ratio = 0;
     double accept_at_most = -std::numeric_limits<double>::infinity();  // converged at the end when the measure is at most this
+    // The chord method: every step solves with these factors of J (taken at
+    // another point, usually the one the prediction left), and J is neither
+    // evaluated nor factored; `solve` is then unused.
+    const EquilibratedLu* chord = nullptr;
 };
 
 enum class KktNewtonOutcome { converged, singular, not_converged };
