@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "solve/illinois_root.hpp"
 #include "solve/power_optimal/kkt.hpp"
@@ -21,22 +22,59 @@ namespace {
 
 using Active = FluxLimit;
 
-// Newton on the constrained conditions; false when it fails (singular or no convergence).
+// Newton on the constrained conditions; false when it fails (singular or no
+// convergence). With `chord` (the factors of J at the point the prediction
+// left) the chord method first: back-substitutions only, to round-off, and
+// full Newton from the prediction again only when that does not converge.
 bool constrained_newton(const PowerOptimalProblem& p, const FluxMap& flux, const std::vector<Active>& active,
-                        const VectorXd& force, VectorXd& z) {
+                        const VectorXd& force, VectorXd& z, const EquilibratedLu* chord = nullptr) {
     const Eigen::Index s = p.set_count();
     const double scale = std::max(force.norm(), y_norm(p) * std::max(z.head(s).squaredNorm(), p.bias.squaredNorm()));
+    const KktConditions conditions{p, &flux, active};
+    const auto measure = [](const VectorXd& r, const VectorXd&) { return r.lpNorm<Eigen::Infinity>(); };
+    if (chord) {
+        KktNewtonSettings settings;
+        settings.max_iterations = 40;
+        settings.chord = chord;
+        settings.measure = measure;
+        // On to round-off (full Newton's last step lands there; a chord step
+        // only gains a factor), so a point does not depend on which converged.
+        settings.only_improving_below = 1e-12 * scale;
+        settings.accept_at_most = 1e-12 * scale;
+        settings.stall_ratio = 0.5;
+        VectorXd trial = z;
+        if (kkt_newton(conditions, force, trial, settings).outcome == KktNewtonOutcome::converged) {
+            z = std::move(trial);
+            return true;
+        }
+    }
     KktNewtonSettings settings;
     settings.max_iterations = 40;
     settings.solve = KktSolve::equilibrated_lu;
-    settings.measure = [](const VectorXd& r, const VectorXd&) { return r.lpNorm<Eigen::Infinity>(); };
+    settings.measure = measure;
     settings.converged_below = 1e-12 * scale;
     // Past a fold there is no solution and Newton stalls; next to one it
     // still converges, at half the residual per step. Stalling is the
     // common case when a step is shortened towards the capacity, and 40
     // iterations of it were most of a ray's cost.
     settings.stall_ratio = 0.9;
-    return kkt_newton(KktConditions{p, &flux, active}, force, z, settings).outcome == KktNewtonOutcome::converged;
+    return kkt_newton(conditions, force, z, settings).outcome == KktNewtonOutcome::converged;
+}
+
+// J on the active set at z, factored, and the slope dz/ds = J⁻¹(0, u, 0);
+// false when J is singular there.
+bool factor_and_slope(const PowerOptimalProblem& p, const FluxMap& flux, const std::vector<Active>& active,
+                      const VectorXd& force, const VectorXd& z, const VectorXd& direction,
+                      std::optional<EquilibratedLu>& lu, VectorXd& slope) {
+    const Eigen::Index s = p.set_count(), k = p.dof_count();
+    Eigen::MatrixXd j;
+    KktConditions{p, &flux, active}.evaluate(force, z, nullptr, &j);
+    lu.emplace(j);
+    if (lu->rcond() < fold_rcond) return false;
+    VectorXd rhs = VectorXd::Zero(z.size());
+    rhs.segment(s, k) = direction;
+    slope = lu->solve(rhs);
+    return true;
 }
 
 }  // namespace
@@ -82,48 +120,54 @@ FluxLimitedRay trace_flux_limited(const PowerOptimalProblem& p, const FluxMap& f
         }
     };
     record(0);
-    // dz/ds at the current point (false: the KKT matrix is singular there),
-    // then a step of length ds along it, corrected on the current active set.
+    // One factorisation of J per point stepped from: the slope of the
+    // prediction and the chord corrector's steps, for the step and for the
+    // regula falsi of an event inside it.
     VectorXd slope;
-    const auto tangent = [&] {
-        MatrixXd j;
-        KktConditions{p, &flux, active}.evaluate(at * direction, z, nullptr, &j);
-        const EquilibratedLu lu(j);
-        if (lu.rcond() < fold_rcond) return false;
-        VectorXd rhs = VectorXd::Zero(z.size());
-        rhs.segment(s, k) = direction;
-        slope = lu.solve(rhs);
-        return true;
-    };
-    const auto advance = [&](double ds, VectorXd& next) {
+    std::optional<EquilibratedLu> lu;
+    // `chord`: try the chord corrector first (a regular step, or an event's
+    // regula falsi inside one); the shortened steps towards the capacity go
+    // to full Newton straight away, where the chord corrector fails.
+    const auto advance = [&](double ds, VectorXd& next, bool chord = true) {
         next = z + ds * slope;
-        return constrained_newton(p, flux, active, (at + ds) * direction, next);
+        return constrained_newton(p, flux, active, (at + ds) * direction, next, chord ? &*lu : nullptr);
     };
+    // The free rows only: a held row sits at B_sat to round-off.
+    const auto free_peak = [&](const VectorXd& at_z, Eigen::Index* row) {
+        const VectorXd b = flux.per_current * at_z.head(s);
+        double peak = -1;
+        for (Eigen::Index r = 0; r < b.size(); ++r) {
+            if (std::any_of(active.begin(), active.end(), [&](const Active& a) { return a.row == r; })) continue;
+            if (std::abs(b(r)) > peak) {
+                peak = std::abs(b(r));
+                *row = r;
+            }
+        }
+        return peak / flux.saturation - 1;
+    };
+    // The smallest magnitude a corrector has failed at on this active set:
+    // past the capacity there is no solution, so a step from further along
+    // that lands beyond it is not tried again. (Each halving towards the
+    // capacity used to start from the full step and fail ~20 times; most of
+    // a ray's cost.)
+    double failed_at = std::numeric_limits<double>::infinity();
     while (at < force_limit - 1e-12 * force_limit) {
         double ds = std::min(step, force_limit - at);
         if (next_stop < stops.size() && stops[next_stop] > at + land) ds = std::min(ds, stops[next_stop] - at);
         VectorXd next;
-        if (!tangent()) break;
-        bool ok = advance(ds, next);
+        if (!factor_and_slope(p, flux, active, at * direction, z, direction, lu, slope)) break;
         // Shorter steps near the end of the branch, down to a relative 1e-9.
-        while (!ok && ds > 1e-9 * force_limit) {
+        bool ok = false;
+        for (bool first = true;; first = false) {
+            if (at + ds < failed_at) {
+                ok = advance(ds, next, first);
+                if (ok) break;
+                failed_at = at + ds;
+            }
+            if (ds <= 1e-9 * force_limit) break;
             ds *= 0.5;
-            ok = advance(ds, next);
         }
         if (!ok) break;
-        // The free rows only: a held row sits at B_sat to round-off.
-        const auto free_peak = [&](const VectorXd& at_z, Eigen::Index* row) {
-            const VectorXd b = flux.per_current * at_z.head(s);
-            double peak = -1;
-            for (Eigen::Index r = 0; r < b.size(); ++r) {
-                if (std::any_of(active.begin(), active.end(), [&](const Active& a) { return a.row == r; })) continue;
-                if (std::abs(b(r)) > peak) {
-                    peak = std::abs(b(r));
-                    *row = r;
-                }
-            }
-            return peak / flux.saturation - 1;
-        };
         Eigen::Index worst = 0;
         double over = free_peak(next, &worst);
         if (over > 1e-12) {
@@ -155,6 +199,7 @@ FluxLimitedRay trace_flux_limited(const PowerOptimalProblem& p, const FluxMap& f
             extended << z, 0.0;
             z = extended;
             if (!constrained_newton(p, flux, active, at * direction, z)) break;
+            failed_at = std::numeric_limits<double>::infinity();
             continue;
         }
         at += ds;
@@ -171,6 +216,7 @@ FluxLimitedRay trace_flux_limited(const PowerOptimalProblem& p, const FluxMap& f
                 VectorXd reduced(z.size() - 1);
                 reduced << z.head(s + k + static_cast<Eigen::Index>(c)), z.tail(z.size() - s - k - static_cast<Eigen::Index>(c) - 1);
                 z = reduced;
+                failed_at = std::numeric_limits<double>::infinity();
                 break;
             }
         }
