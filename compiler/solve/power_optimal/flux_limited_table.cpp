@@ -231,15 +231,20 @@ FluxLimitedTable build_flux_limited_table(const PowerOptimalProblem& p, const Fl
     };
     std::vector<Bracket> brackets;
     std::vector<double> corners;
+    std::vector<std::pair<double, ActiveKey>> sampled_corners;  // a sample on a corner: its rows, traced already
     for (int i = 0; i < samples; ++i) {
         const auto& here = sampled[static_cast<std::size_t>(i)];
         const auto& next = sampled[static_cast<std::size_t>((i + 1) % samples)];
         if (here.key == next.key) continue;
         const double a = two_pi * i / samples, b = two_pi * (i + 1) / samples;
         ActiveKey entering = minus(next.key, here.key), leaving = minus(here.key, next.key);
-        if (entering.empty()) corners.push_back(a);  // a sample on the corner holds both sets
-        else if (leaving.empty()) corners.push_back(b);
-        else brackets.push_back({a, b, std::move(entering), std::move(leaving)});
+        if (entering.empty()) {  // a sample on the corner holds both sets
+            corners.push_back(a);
+            sampled_corners.emplace_back(std::fmod(a, two_pi), here.key);
+        } else if (leaving.empty()) {
+            corners.push_back(b);
+            sampled_corners.emplace_back(std::fmod(b, two_pi), next.key);
+        } else brackets.push_back({a, b, std::move(entering), std::move(leaving)});
     }
     std::vector<double> found(brackets.size());
     in_parallel(brackets.size(), solver_threads(), [&](std::size_t index) {
@@ -264,10 +269,17 @@ FluxLimitedTable build_flux_limited_table(const PowerOptimalProblem& p, const Fl
     std::sort(corners.begin(), corners.end());
     corners.erase(std::unique(corners.begin(), corners.end(), [](double x, double y) { return y - x < 1e-7; }), corners.end());
     if (corners.size() > 1 && corners.front() + two_pi - corners.back() < 1e-7) corners.pop_back();
-    for (double c : corners) {
+    std::vector<ActiveKey> corner_keys(corners.size());
+    in_parallel(corners.size(), solver_threads(), [&](std::size_t i) {
+        const auto known = std::find_if(sampled_corners.begin(), sampled_corners.end(),
+                                        [&](const auto& sc) { return sc.first == corners[i]; });
+        corner_keys[i] = known != sampled_corners.end() ? known->second : trace_angle(corners[i]).key;
+    });
+    for (std::size_t i = 0; i < corners.size(); ++i) {
+        const double c = corners[i];
         t.corner_angles.push_back(c);
         std::string rows;
-        for (const auto& [row, sign] : trace_angle(c).key)
+        for (const auto& [row, sign] : corner_keys[i])
             rows += (rows.empty() ? "" : ", ") + flux.names[static_cast<std::size_t>(row)];
         t.corner_active.push_back(rows);
     }
