@@ -9,6 +9,7 @@
 
 #include "example_compilations.hpp"
 #include "pipeline.hpp"
+#include "solve/power_optimal/kkt.hpp"
 #include "solve/power_optimal/power_optimal_inverse.hpp"
 
 namespace {
@@ -51,6 +52,45 @@ TEST(FluxLimitedPoints, StopsAreConstrainedKktPointsWithinBSat) {
         const FluxLimitedCheck end = check_flux_limited_point(p, flux, ray.end.magnitude * u, ray.end);
         EXPECT_LE(end.max_flux_ratio, 1 + 1e-9);
     }
+}
+
+TEST(FluxLimitedPoints, ChordCorrectorLandsWhereFullNewtonDoes) {
+    // The trace corrects a step first with J factored at the point the step
+    // leaves (kkt_newton's chord setting): from that prediction it reaches
+    // the point the trace's own full-Newton landing gives, with the same
+    // rows held, to round-off.
+    const Compilation& c = ambc::test_examples::radial8_power_compilation();
+    const auto& p = c.power_optimal->problem;
+    const FluxMap flux = flux_map(c.model, c.nominal);
+    const Eigen::Index s = p.set_count(), k = p.dof_count();
+    VectorXd u(2);
+    u << std::cos(0.3), std::sin(0.3);
+    const double from_at = 600.0, to_at = 611.25;  // one step of 2250/200 apart, both rows held
+    const auto ray = trace_flux_limited(p, flux, u, 2250.0, 200, {from_at, to_at});
+    ASSERT_EQ(ray.stop_points.size(), 2U);
+    const auto& from = ray.stop_points[0];
+    const auto& to = ray.stop_points[1];
+    ASSERT_FALSE(from.active.empty());
+    ASSERT_EQ(from.active.size(), to.active.size());
+    for (std::size_t q = 0; q < from.active.size(); ++q) ASSERT_EQ(from.active[q].row, to.active[q].row);
+    const auto a = static_cast<Eigen::Index>(from.active.size());
+    VectorXd z(s + k + a);
+    z << from.currents, from.multipliers, from.flux_multipliers;
+    const KktConditions conditions{p, &flux, from.active};
+    Eigen::MatrixXd j;
+    conditions.evaluate(from_at * u, z, nullptr, &j);
+    const EquilibratedLu lu(j);
+    VectorXd rhs = VectorXd::Zero(z.size());
+    rhs.segment(s, k) = u;
+    z += (to_at - from_at) * lu.solve(rhs);
+    KktNewtonSettings chord;
+    chord.chord = &lu;
+    chord.measure = [](const VectorXd& r, const VectorXd&) { return r.lpNorm<Eigen::Infinity>(); };
+    chord.only_improving_below = chord.accept_at_most = 1e-12 * to_at;
+    chord.stall_ratio = 0.5;
+    EXPECT_EQ(kkt_newton(conditions, to_at * u, z, chord).outcome, KktNewtonOutcome::converged);
+    EXPECT_LE((z.head(s) - to.currents).lpNorm<Eigen::Infinity>(), 1e-12 * p.bias.lpNorm<Eigen::Infinity>());
+    EXPECT_LE((z.segment(s, k) - to.multipliers).lpNorm<Eigen::Infinity>(), 1e-9 * to.multipliers.lpNorm<Eigen::Infinity>());
 }
 
 }  // namespace
