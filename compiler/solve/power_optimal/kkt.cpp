@@ -32,31 +32,38 @@ std::string direction_text(const PowerOptimalProblem& p, const VectorXd& directi
 }
 
 void KktConditions::evaluate(const VectorXd& force, const VectorXd& z, VectorXd* r, MatrixXd* j) const {
+    // Blocks of z and one Y_j·i per dof, reused: the table build evaluates
+    // these conditions tens of thousands of times at sizes near 10, where
+    // allocating each temporary cost more than its arithmetic.
     const PowerOptimalProblem& p = problem;
     const Eigen::Index s = p.set_count(), k = p.dof_count(), a = static_cast<Eigen::Index>(active.size());
-    const VectorXd i = z.head(s), lambda = z.segment(s, k), mu = z.tail(a);
+    const auto i = z.head(s);
+    const auto lambda = z.segment(s, k);
+    const auto mu = z.tail(a);
+    VectorXd yi(s);
     if (r) {
         r->resize(s + k + a);
-        VectorXd stationarity = p.Q * (i - p.bias);
+        auto stationarity = r->head(s);
+        stationarity.noalias() = p.Q * (i - p.bias);
         for (Eigen::Index d = 0; d < k; ++d) {
-            const auto& y = p.Y[static_cast<std::size_t>(d)];
-            stationarity += lambda(d) * (y * i);
-            (*r)(s + d) = i.dot(y * i) - force(d);
+            yi.noalias() = p.Y[static_cast<std::size_t>(d)] * i;
+            stationarity += lambda(d) * yi;
+            (*r)(s + d) = i.dot(yi) - force(d);
         }
         for (Eigen::Index c = 0; c < a; ++c) {
             const auto row = flux->per_current.row(active[static_cast<std::size_t>(c)].row);
             stationarity += mu(c) * row.transpose();
             (*r)(s + k + c) = row.dot(i) - active[static_cast<std::size_t>(c)].sign * flux->saturation;
         }
-        r->head(s) = stationarity;
     }
     if (j) {
-        *j = MatrixXd::Zero(s + k + a, s + k + a);
+        j->resize(s + k + a, s + k + a);
+        j->setZero();
         j->topLeftCorner(s, s) = p.Q;
         for (Eigen::Index d = 0; d < k; ++d) {
             const auto& y = p.Y[static_cast<std::size_t>(d)];
             j->topLeftCorner(s, s) += lambda(d) * y;
-            const VectorXd yi = y * i;
+            yi.noalias() = y * i;
             j->block(0, s + d, s, 1) = yi;
             j->block(s + d, 0, 1, s) = 2 * yi.transpose();  // d(i'Y i) = 2 i'Y di
         }
@@ -90,16 +97,15 @@ VectorXd EquilibratedLu::solve(const VectorXd& rhs) const { return col_.cwisePro
 
 KktNewtonResult kkt_newton(const KktConditions& conditions, const VectorXd& force, VectorXd& z,
                            const KktNewtonSettings& settings) {
-    VectorXd r;
+    VectorXd r, step, trial, r_trial;  // kept across iterations: sized once
+    MatrixXd j;
     conditions.evaluate(force, z, &r, nullptr);
     double current = settings.measure(r, z);
     for (int iteration = 0; iteration < settings.max_iterations; ++iteration) {
         if (!(current > settings.stop_at)) break;
-        VectorXd step;
         if (settings.chord) {
             step = settings.chord->solve(r);
         } else {
-            MatrixXd j;
             conditions.evaluate(force, z, nullptr, &j);
             switch (settings.solve) {
             case KktSolve::lu:
@@ -114,14 +120,13 @@ KktNewtonResult kkt_newton(const KktConditions& conditions, const VectorXd& forc
                 break;
             }
         }
-        VectorXd trial = z - step;
-        VectorXd r_trial;
+        trial = z - step;
         conditions.evaluate(force, trial, &r_trial, nullptr);
         const double measured = settings.measure(r_trial, trial);
         // Quadratic convergence ends in round-off: there a step that does not help is not taken.
         if (current < settings.only_improving_below && !(measured < current)) break;
-        z = std::move(trial);
-        r = std::move(r_trial);
+        z.swap(trial);
+        r.swap(r_trial);
         if (measured < settings.converged_below) return {KktNewtonOutcome::converged, measured};
         if (settings.stall_ratio > 0 && iteration >= 2 && measured > settings.stall_ratio * current)
             return {measured <= settings.accept_at_most ? KktNewtonOutcome::converged : KktNewtonOutcome::not_converged,
