@@ -124,6 +124,31 @@ data coil_lines(const model::MagneticModel& model) {
 
 }  // namespace
 
+namespace {
+
+// result[r] = Σ_k m(r, k)·x[k], one statement per output, over the nonzero
+// entries in the order of k: what the dense loop over m computes (adding a
+// product by zero changes nothing, one by ±1 is exact) without those
+// products. K_coils is a selection of coils or the Gram-Schmidt basis of
+// eq 21, zero below its subdiagonal, so most of a dense product is zeros.
+std::string sparse_product_body(const Eigen::MatrixXd& m, const std::string& x) {
+    std::string body;
+    for (Eigen::Index r = 0; r < m.rows(); ++r) {
+        std::string sum;
+        for (Eigen::Index k = 0; k < m.cols(); ++k) {
+            const double v = m(r, k);
+            if (v == 0.0) continue;
+            const std::string entry = fmt::format("{}[{}]", x, k);
+            const std::string term = v == 1.0 ? entry : v == -1.0 ? "-" + entry : scalar_literal(v) + " * " + entry;
+            sum += sum.empty() ? term : v == -1.0 ? " - " + entry : " + " + term;
+        }
+        if (!sum.empty()) body += fmt::format("{}    result[{}] = {};", body.empty() ? "" : "\n", r, sum);
+    }
+    return body;
+}
+
+}  // namespace
+
 GeneratedFile emit_header(const model::MagneticModel& model, const solve::NominalModel& nominal) {
     const auto& a = model.actuator;
     const std::size_t n = model.pole_count, m = model.current_count, p = model.dof_count;
@@ -176,7 +201,10 @@ GeneratedFile emit_header(const model::MagneticModel& model, const solve::Nomina
     context.set("pole_area", braced_row(area));
     context.set("pole_turns", braced_row(turns));
     context.set("K", braced_matrix(nominal.K, ""));
-    context.set("K_coils", braced_matrix(solve::coil_currents_matrix(model, nominal), ""));
+    const Eigen::MatrixXd k_coils = solve::coil_currents_matrix(model, nominal);
+    context.set("K_coils", braced_matrix(k_coils, ""));
+    context.set("coil_currents_body", sparse_product_body(k_coils, "currents"));
+    context.set("independent_currents_body", sparse_product_body(k_coils.transpose(), "coil"));
     {
         std::vector<std::string> coil_of_pole(n), pole_sign(n), coil_failed;
         for (std::size_t s = 0; s < a.coils.sets.size(); ++s) {

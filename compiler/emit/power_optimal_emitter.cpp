@@ -60,36 +60,6 @@ std::vector<double> over_all_coils(const std::vector<double>& values, const mode
     return out;
 }
 
-// K_coils (coils × independent currents, a failed coil's row zero) from the
-// solution's î = K_coils'·c over the coils that carry current.
-Eigen::MatrixXd k_coils_of(const model::MagneticModel& model, const solve::PowerOptimalSolution& solution) {
-    const auto& alive = model.coils.alive_sets;
-    Eigen::MatrixXd k = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(model.actuator.coils.sets.size()),
-                                              solution.independent_from_set.rows());
-    for (std::size_t c = 0; c < alive.size(); ++c)
-        k.row(alive[c]) = solution.independent_from_set.col(static_cast<Eigen::Index>(c)).transpose();
-    return k;
-}
-
-// out[r] = Σ_k m(r, k)·x[k] as a braced initialiser, one output a line, over
-// the nonzero entries in the order of k: what a dense loop over m computes (a
-// product by zero adds nothing, one by ±1 is exact) without those products.
-std::string sparse_products(const Eigen::MatrixXd& m, const std::string& x) {
-    std::string s = "{{\n";
-    for (Eigen::Index r = 0; r < m.rows(); ++r) {
-        std::string sum;
-        for (Eigen::Index k = 0; k < m.cols(); ++k) {
-            const double v = m(r, k);
-            if (v == 0.0) continue;
-            const std::string entry = fmt::format("{}[{}]", x, k);
-            const std::string term = v == 1.0 ? entry : v == -1.0 ? "-" + entry : scalar_literal(v) + " * " + entry;
-            sum += sum.empty() ? term : v == -1.0 ? " - " + entry : " + " + term;
-        }
-        s += "        " + (sum.empty() ? std::string("T(0)") : sum) + (r + 1 < m.rows() ? ",\n" : "");
-    }
-    return s + "}}";
-}
-
 std::string braced_indices(const std::vector<int>& v) {
     std::string s = "{{";
     for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
@@ -211,9 +181,6 @@ GeneratedFile emit_power_optimal_header(const model::MagneticModel& model, const
     const std::vector<double> values = hat ? *hat : over_all_coils(t.values, model);
     context.set("value_count", std::to_string(values.size()));
     context.set("table", braced_table(values, width));
-    const Eigen::MatrixXd k_coils = k_coils_of(model, solution);
-    context.set("coils_of_independent", sparse_products(k_coils, "i"));
-    context.set("independent_of_coils", sparse_products(k_coils.transpose(), "c"));
     flux_limited_context(context, model, solution, unit);
     return {a.name + "/" + a.name + "_power_optimal.hpp", render_template("power_optimal.hpp.mustache", context)};
 }

@@ -229,12 +229,17 @@ inline PoleCurrents<T> pole_currents(const Currents<T>& currents) noexcept {
     return result;
 }
 
-// The coil currents of independent currents, c = K_coils î [A].
+// The coil currents of independent currents, c = K_coils î, over K_coils'
+// nonzero entries [A].
 template <typename T = double>
 constexpr CoilCurrents<T> coil_currents(const Currents<T>& currents) noexcept {
     CoilCurrents<T> result{};
-    for (std::size_t c = 0; c < coil_count; ++c)
-        for (std::size_t k = 0; k < current_count; ++k) result[c] += K_coils<T>[c][k] * currents[k];
+    result[0] = T(0.4472135954999579) * currents[0] + T(0.25555062599997597) * currents[1] + T(0.337645113067858) * currents[2] + T(0.48755608063909783) * currents[3] + T(0.18293211937070866) * currents[4];
+    result[1] = T(-0.8944271909999159) * currents[0] + T(0.12777531299998798) * currents[1] + T(0.168822556533929) * currents[2] + T(0.24377804031954892) * currents[3] + T(0.09146605968535433) * currents[4];
+    result[2] = T(-0.9583148474999099) * currents[1] + T(0.11254837102261933) * currents[2] + T(0.16251869354636594) * currents[3] + T(0.06097737312356955) * currents[4];
+    result[3] = T(-0.9191450300180579) * currents[2] + T(0.24377804031954892) * currents[3] + T(0.09146605968535433) * currents[4];
+    result[4] = T(-0.7855070188074355) * currents[3] + T(0.18293211937070866) * currents[4];
+    result[5] = T(-0.955312178935923) * currents[4];
     return result;
 }
 
@@ -248,8 +253,11 @@ constexpr CoilCurrents<T> coil_currents(const Currents<T>& currents) noexcept {
 template <typename T = double>
 constexpr Currents<T> independent_currents(const CoilCurrents<T>& coil) noexcept {
     Currents<T> result{};
-    for (std::size_t c = 0; c < coil_count; ++c)
-        for (std::size_t k = 0; k < current_count; ++k) result[k] += K_coils<T>[c][k] * coil[c];
+    result[0] = T(0.4472135954999579) * coil[0] + T(-0.8944271909999159) * coil[1];
+    result[1] = T(0.25555062599997597) * coil[0] + T(0.12777531299998798) * coil[1] + T(-0.9583148474999099) * coil[2];
+    result[2] = T(0.337645113067858) * coil[0] + T(0.168822556533929) * coil[1] + T(0.11254837102261933) * coil[2] + T(-0.9191450300180579) * coil[3];
+    result[3] = T(0.48755608063909783) * coil[0] + T(0.24377804031954892) * coil[1] + T(0.16251869354636594) * coil[2] + T(0.24377804031954892) * coil[3] + T(-0.7855070188074355) * coil[4];
+    result[4] = T(0.18293211937070866) * coil[0] + T(0.09146605968535433) * coil[1] + T(0.06097737312356955) * coil[2] + T(0.09146605968535433) * coil[3] + T(0.18293211937070866) * coil[4] + T(-0.955312178935923) * coil[5];
     return result;
 }
 

@@ -166,12 +166,13 @@ inline PoleCurrents<T> pole_currents(const Currents<T>& currents) noexcept {
     return result;
 }
 
-// The coil currents of independent currents, c = K_coils î [A].
+// The coil currents of independent currents, c = K_coils î, over K_coils'
+// nonzero entries [A].
 template <typename T = double>
 constexpr CoilCurrents<T> coil_currents(const Currents<T>& currents) noexcept {
     CoilCurrents<T> result{};
-    for (std::size_t c = 0; c < coil_count; ++c)
-        for (std::size_t k = 0; k < current_count; ++k) result[c] += K_coils<T>[c][k] * currents[k];
+    result[0] = currents[0];
+    result[1] = currents[1];
     return result;
 }
 
@@ -185,8 +186,8 @@ constexpr CoilCurrents<T> coil_currents(const Currents<T>& currents) noexcept {
 template <typename T = double>
 constexpr Currents<T> independent_currents(const CoilCurrents<T>& coil) noexcept {
     Currents<T> result{};
-    for (std::size_t c = 0; c < coil_count; ++c)
-        for (std::size_t k = 0; k < current_count; ++k) result[k] += K_coils<T>[c][k] * coil[c];
+    result[0] = coil[0];
+    result[1] = coil[1];
     return result;
 }
 

@@ -195,12 +195,15 @@ inline PoleCurrents<T> pole_currents(const Currents<T>& currents) noexcept {
     return result;
 }
 
-// The coil currents of independent currents, c = K_coils î [A].
+// The coil currents of independent currents, c = K_coils î, over K_coils'
+// nonzero entries [A].
 template <typename T = double>
 constexpr CoilCurrents<T> coil_currents(const Currents<T>& currents) noexcept {
     CoilCurrents<T> result{};
-    for (std::size_t c = 0; c < coil_count; ++c)
-        for (std::size_t k = 0; k < current_count; ++k) result[c] += K_coils<T>[c][k] * currents[k];
+    result[0] = T(0.7071067811865476) * currents[0] + T(0.408248290463863) * currents[1] + T(0.28867513459481287) * currents[2];
+    result[1] = T(-0.7071067811865476) * currents[0] + T(0.408248290463863) * currents[1] + T(0.28867513459481287) * currents[2];
+    result[2] = T(-0.816496580927726) * currents[1] + T(0.28867513459481287) * currents[2];
+    result[3] = T(-0.8660254037844386) * currents[2];
     return result;
 }
 
@@ -214,8 +217,9 @@ constexpr CoilCurrents<T> coil_currents(const Currents<T>& currents) noexcept {
 template <typename T = double>
 constexpr Currents<T> independent_currents(const CoilCurrents<T>& coil) noexcept {
     Currents<T> result{};
-    for (std::size_t c = 0; c < coil_count; ++c)
-        for (std::size_t k = 0; k < current_count; ++k) result[k] += K_coils<T>[c][k] * coil[c];
+    result[0] = T(0.7071067811865476) * coil[0] + T(-0.7071067811865476) * coil[1];
+    result[1] = T(0.408248290463863) * coil[0] + T(0.408248290463863) * coil[1] + T(-0.816496580927726) * coil[2];
+    result[2] = T(0.28867513459481287) * coil[0] + T(0.28867513459481287) * coil[1] + T(0.28867513459481287) * coil[2] + T(-0.8660254037844386) * coil[3];
     return result;
 }
 

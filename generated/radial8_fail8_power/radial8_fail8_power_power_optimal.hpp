@@ -50,36 +50,6 @@ inline constexpr T force_max = T(150.0);
 template <typename T = double>
 inline constexpr CoilCurrents<T> bias = {{T(-1.1936620731892138), T(6.63150526524122e-17), T(-1.193662073189215), T(-4.576173390140451e-16), T(-1.1936620731892145), T(-1.0025893571339256e-16), T(-1.1936620731892147), T(0.0)}};
 
-// c = K_coils î and î = K_coils' c: the base header's coil_currents() and
-// independent_currents() over the nonzero entries of K_coils (a selection of
-// the coils that carry current, or the Gram-Schmidt basis of eq 21, zero
-// below its subdiagonal), in the same order: the same numbers without the
-// products by zero and by ±1 [A].
-template <typename T>
-constexpr CoilCurrents<T> coil_currents_of(const Currents<T>& i) noexcept {
-    return {{
-        i[0],
-        i[1],
-        i[2],
-        i[3],
-        i[4],
-        i[5],
-        i[6],
-        T(0)}};
-}
-
-template <typename T>
-constexpr Currents<T> independent_currents_of(const CoilCurrents<T>& c) noexcept {
-    return {{
-        c[0],
-        c[1],
-        c[2],
-        c[3],
-        c[4],
-        c[5],
-        c[6]}};
-}
-
 // Hermite data in the base header's independent currents î, node by node
 // (see ambc/interpolation.hpp): exact, as these currents have no flux-free
 // part, so coil_currents() gives back the coil currents [A].
@@ -2018,7 +1988,7 @@ inline Currents<T> currents_optimal(const Position<T>& force) noexcept {
 // The same currents per coil, as the amplifiers drive them [A].
 template <typename T = double>
 inline CoilCurrents<T> coil_currents_optimal(const Position<T>& force) noexcept {
-    return coil_currents_of<T>(currents_optimal<T>(force));
+    return coil_currents<T>(currents_optimal<T>(force));
 }
 
 

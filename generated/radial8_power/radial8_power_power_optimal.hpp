@@ -51,36 +51,6 @@ inline constexpr T force_max = T(400.0);
 template <typename T = double>
 inline constexpr CoilCurrents<T> bias = {{T(1.193662073189215), T(-1.193662073189215), T(1.193662073189215), T(-1.193662073189215), T(1.193662073189215), T(-1.193662073189215), T(1.193662073189215), T(-1.193662073189215)}};
 
-// c = K_coils î and î = K_coils' c: the base header's coil_currents() and
-// independent_currents() over the nonzero entries of K_coils (a selection of
-// the coils that carry current, or the Gram-Schmidt basis of eq 21, zero
-// below its subdiagonal), in the same order: the same numbers without the
-// products by zero and by ±1 [A].
-template <typename T>
-constexpr CoilCurrents<T> coil_currents_of(const Currents<T>& i) noexcept {
-    return {{
-        T(0.7071067811865476) * i[0] + T(0.408248290463863) * i[1] + T(0.28867513459481287) * i[2] + T(0.22360679774997896) * i[3] + T(0.18257418583505536) * i[4] + T(0.1543033499620919) * i[5] + T(0.1336306209562122) * i[6],
-        T(-0.7071067811865476) * i[0] + T(0.408248290463863) * i[1] + T(0.28867513459481287) * i[2] + T(0.22360679774997896) * i[3] + T(0.18257418583505536) * i[4] + T(0.1543033499620919) * i[5] + T(0.1336306209562122) * i[6],
-        T(-0.816496580927726) * i[1] + T(0.28867513459481287) * i[2] + T(0.22360679774997896) * i[3] + T(0.18257418583505536) * i[4] + T(0.1543033499620919) * i[5] + T(0.1336306209562122) * i[6],
-        T(-0.8660254037844386) * i[2] + T(0.22360679774997896) * i[3] + T(0.18257418583505536) * i[4] + T(0.1543033499620919) * i[5] + T(0.1336306209562122) * i[6],
-        T(-0.8944271909999159) * i[3] + T(0.18257418583505536) * i[4] + T(0.1543033499620919) * i[5] + T(0.1336306209562122) * i[6],
-        T(-0.9128709291752769) * i[4] + T(0.1543033499620919) * i[5] + T(0.1336306209562122) * i[6],
-        T(-0.9258200997725514) * i[5] + T(0.1336306209562122) * i[6],
-        T(-0.9354143466934853) * i[6]}};
-}
-
-template <typename T>
-constexpr Currents<T> independent_currents_of(const CoilCurrents<T>& c) noexcept {
-    return {{
-        T(0.7071067811865476) * c[0] + T(-0.7071067811865476) * c[1],
-        T(0.408248290463863) * c[0] + T(0.408248290463863) * c[1] + T(-0.816496580927726) * c[2],
-        T(0.28867513459481287) * c[0] + T(0.28867513459481287) * c[1] + T(0.28867513459481287) * c[2] + T(-0.8660254037844386) * c[3],
-        T(0.22360679774997896) * c[0] + T(0.22360679774997896) * c[1] + T(0.22360679774997896) * c[2] + T(0.22360679774997896) * c[3] + T(-0.8944271909999159) * c[4],
-        T(0.18257418583505536) * c[0] + T(0.18257418583505536) * c[1] + T(0.18257418583505536) * c[2] + T(0.18257418583505536) * c[3] + T(0.18257418583505536) * c[4] + T(-0.9128709291752769) * c[5],
-        T(0.1543033499620919) * c[0] + T(0.1543033499620919) * c[1] + T(0.1543033499620919) * c[2] + T(0.1543033499620919) * c[3] + T(0.1543033499620919) * c[4] + T(0.1543033499620919) * c[5] + T(-0.9258200997725514) * c[6],
-        T(0.1336306209562122) * c[0] + T(0.1336306209562122) * c[1] + T(0.1336306209562122) * c[2] + T(0.1336306209562122) * c[3] + T(0.1336306209562122) * c[4] + T(0.1336306209562122) * c[5] + T(0.1336306209562122) * c[6] + T(-0.9354143466934853) * c[7]}};
-}
-
 // Hermite data in the base header's independent currents î, node by node
 // (see ambc/interpolation.hpp): exact, as these currents have no flux-free
 // part, so coil_currents() gives back the coil currents [A].
@@ -1059,7 +1029,7 @@ inline Currents<T> currents_optimal(const Position<T>& force) noexcept {
 // The same currents per coil, as the amplifiers drive them [A].
 template <typename T = double>
 inline CoilCurrents<T> coil_currents_optimal(const Position<T>& force) noexcept {
-    return coil_currents_of<T>(currents_optimal<T>(force));
+    return coil_currents<T>(currents_optimal<T>(force));
 }
 
 
@@ -3997,7 +3967,7 @@ inline CoilCurrents<T> coil_currents(const Position<T>& force) noexcept {
 // The same currents as the base header's î.
 template <typename T = double>
 inline Currents<T> currents(const Position<T>& force) noexcept {
-    return independent_currents_of<T>(look_up<T>(force, nullptr));
+    return independent_currents<T>(look_up<T>(force, nullptr));
 }
 
 // The largest force magnitude within B_sat in the direction of `force`

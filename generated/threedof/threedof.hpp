@@ -270,12 +270,17 @@ inline PoleCurrents<T> pole_currents(const Currents<T>& currents) noexcept {
     return result;
 }
 
-// The coil currents of independent currents, c = K_coils î [A].
+// The coil currents of independent currents, c = K_coils î, over K_coils'
+// nonzero entries [A].
 template <typename T = double>
 constexpr CoilCurrents<T> coil_currents(const Currents<T>& currents) noexcept {
     CoilCurrents<T> result{};
-    for (std::size_t c = 0; c < coil_count; ++c)
-        for (std::size_t k = 0; k < current_count; ++k) result[c] += K_coils<T>[c][k] * currents[k];
+    result[0] = T(0.7071067811865476) * currents[0] + T(0.408248290463863) * currents[1] + T(0.28867513459481287) * currents[2] + T(0.22360679774997896) * currents[3] + T(0.18257418583505536) * currents[4];
+    result[1] = T(-0.7071067811865476) * currents[0] + T(0.408248290463863) * currents[1] + T(0.28867513459481287) * currents[2] + T(0.22360679774997896) * currents[3] + T(0.18257418583505536) * currents[4];
+    result[2] = T(-0.816496580927726) * currents[1] + T(0.28867513459481287) * currents[2] + T(0.22360679774997896) * currents[3] + T(0.18257418583505536) * currents[4];
+    result[3] = T(-0.8660254037844386) * currents[2] + T(0.22360679774997896) * currents[3] + T(0.18257418583505536) * currents[4];
+    result[4] = T(-0.8944271909999159) * currents[3] + T(0.18257418583505536) * currents[4];
+    result[5] = T(-0.9128709291752769) * currents[4];
     return result;
 }
 
@@ -289,8 +294,11 @@ constexpr CoilCurrents<T> coil_currents(const Currents<T>& currents) noexcept {
 template <typename T = double>
 constexpr Currents<T> independent_currents(const CoilCurrents<T>& coil) noexcept {
     Currents<T> result{};
-    for (std::size_t c = 0; c < coil_count; ++c)
-        for (std::size_t k = 0; k < current_count; ++k) result[k] += K_coils<T>[c][k] * coil[c];
+    result[0] = T(0.7071067811865476) * coil[0] + T(-0.7071067811865476) * coil[1];
+    result[1] = T(0.408248290463863) * coil[0] + T(0.408248290463863) * coil[1] + T(-0.816496580927726) * coil[2];
+    result[2] = T(0.28867513459481287) * coil[0] + T(0.28867513459481287) * coil[1] + T(0.28867513459481287) * coil[2] + T(-0.8660254037844386) * coil[3];
+    result[3] = T(0.22360679774997896) * coil[0] + T(0.22360679774997896) * coil[1] + T(0.22360679774997896) * coil[2] + T(0.22360679774997896) * coil[3] + T(-0.8944271909999159) * coil[4];
+    result[4] = T(0.18257418583505536) * coil[0] + T(0.18257418583505536) * coil[1] + T(0.18257418583505536) * coil[2] + T(0.18257418583505536) * coil[3] + T(0.18257418583505536) * coil[4] + T(-0.9128709291752769) * coil[5];
     return result;
 }
 

@@ -314,12 +314,19 @@ inline PoleCurrents<T> pole_currents(const Currents<T>& currents) noexcept {
     return result;
 }
 
-// The coil currents of independent currents, c = K_coils î [A].
+// The coil currents of independent currents, c = K_coils î, over K_coils'
+// nonzero entries [A].
 template <typename T = double>
 constexpr CoilCurrents<T> coil_currents(const Currents<T>& currents) noexcept {
     CoilCurrents<T> result{};
-    for (std::size_t c = 0; c < coil_count; ++c)
-        for (std::size_t k = 0; k < current_count; ++k) result[c] += K_coils<T>[c][k] * currents[k];
+    result[0] = T(0.7071067811865476) * currents[0] + T(0.31878835653166915) * currents[1] + T(0.25940875594080537) * currents[2] + T(0.2869671002294096) * currents[3] + T(0.22258475373907885) * currents[4] + T(0.13555509489442852) * currents[5] + T(0.12357697025554819) * currents[6];
+    result[1] = T(-0.7071067811865476) * currents[0] + T(0.31878835653166915) * currents[1] + T(0.25940875594080537) * currents[2] + T(0.2869671002294096) * currents[3] + T(0.22258475373907885) * currents[4] + T(0.13555509489442852) * currents[5] + T(0.12357697025554819) * currents[6];
+    result[2] = T(-0.8926073982886736) * currents[1] + T(0.18529196852914667) * currents[2] + T(0.20497650016386398) * currents[3] + T(0.15898910981362774) * currents[4] + T(0.09682506778173465) * currents[5] + T(0.0882692644682487) * currents[6];
+    result[3] = T(-0.9116364851634017) * currents[2] + T(0.20497650016386398) * currents[3] + T(0.15898910981362774) * currents[4] + T(0.09682506778173465) * currents[5] + T(0.0882692644682487) * currents[6];
+    result[4] = T(-0.866757772121482) * currents[3] + T(0.22258475373907885) * currents[4] + T(0.13555509489442852) * currents[5] + T(0.12357697025554819) * currents[6];
+    result[5] = T(-0.8948815609509905) * currents[4] + T(0.13555509489442852) * currents[5] + T(0.12357697025554819) * currents[6];
+    result[6] = T(-0.952758666972269) * currents[5] + T(0.0882692644682487) * currents[6];
+    result[7] = T(-0.9568388268358159) * currents[6];
     return result;
 }
 
@@ -333,8 +340,13 @@ constexpr CoilCurrents<T> coil_currents(const Currents<T>& currents) noexcept {
 template <typename T = double>
 constexpr Currents<T> independent_currents(const CoilCurrents<T>& coil) noexcept {
     Currents<T> result{};
-    for (std::size_t c = 0; c < coil_count; ++c)
-        for (std::size_t k = 0; k < current_count; ++k) result[k] += K_coils<T>[c][k] * coil[c];
+    result[0] = T(0.7071067811865476) * coil[0] + T(-0.7071067811865476) * coil[1];
+    result[1] = T(0.31878835653166915) * coil[0] + T(0.31878835653166915) * coil[1] + T(-0.8926073982886736) * coil[2];
+    result[2] = T(0.25940875594080537) * coil[0] + T(0.25940875594080537) * coil[1] + T(0.18529196852914667) * coil[2] + T(-0.9116364851634017) * coil[3];
+    result[3] = T(0.2869671002294096) * coil[0] + T(0.2869671002294096) * coil[1] + T(0.20497650016386398) * coil[2] + T(0.20497650016386398) * coil[3] + T(-0.866757772121482) * coil[4];
+    result[4] = T(0.22258475373907885) * coil[0] + T(0.22258475373907885) * coil[1] + T(0.15898910981362774) * coil[2] + T(0.15898910981362774) * coil[3] + T(0.22258475373907885) * coil[4] + T(-0.8948815609509905) * coil[5];
+    result[5] = T(0.13555509489442852) * coil[0] + T(0.13555509489442852) * coil[1] + T(0.09682506778173465) * coil[2] + T(0.09682506778173465) * coil[3] + T(0.13555509489442852) * coil[4] + T(0.13555509489442852) * coil[5] + T(-0.952758666972269) * coil[6];
+    result[6] = T(0.12357697025554819) * coil[0] + T(0.12357697025554819) * coil[1] + T(0.0882692644682487) * coil[2] + T(0.0882692644682487) * coil[3] + T(0.12357697025554819) * coil[4] + T(0.12357697025554819) * coil[5] + T(0.0882692644682487) * coil[6] + T(-0.9568388268358159) * coil[7];
     return result;
 }
 

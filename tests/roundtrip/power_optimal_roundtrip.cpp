@@ -139,21 +139,30 @@ TEST(PowerOptimalRoundTrip, FluxLimitedEightPoleReachesItsCapacityWithinATenthOf
     for (std::size_t c = 0; c < r8::coil_count; ++c) EXPECT_NEAR(static_cast<double>(i_f[c]), i_d[c], 1e-4);
 }
 
-// coil_currents_of() and independent_currents_of() write K_coils out over its
-// nonzero entries: the same numbers as the base header's dense
-// coil_currents() and independent_currents(), bit for bit (no contraction to
-// fused multiply-adds: -ffp-contract=off, as ambc builds), for a Gram-Schmidt
-// K_coils (radial8_power) and a selection with a failed coil (radial8_fail8_power).
-template <typename T, typename Ns, typename Po>
+// The base header's coil_currents() and independent_currents() write
+// K_coils out over its nonzero entries (emit/header_emitter.cpp): the same
+// numbers as the dense product with the header's K_coils, bit for bit (no
+// contraction to fused multiply-adds: -ffp-contract=off, as ambc builds), for
+// a Gram-Schmidt K_coils (radial8_power) and a selection with a failed coil
+// (radial8_fail8_power); the power-optimal headers convert through them.
+template <typename T, typename Api>
 void expect_sparse_products_exact() {
-    typename Ns::template Currents<T> i{};
-    typename Ns::template CoilCurrents<T> c{};
+    typename Api::template Currents<T> i{};
+    typename Api::template CoilCurrents<T> c{};
+    const auto& K = Api::template K_coils<T>();
     for (int trial = 0; trial < 50; ++trial) {
         for (std::size_t k = 0; k < i.size(); ++k) i[k] = static_cast<T>(std::sin(1.3 * trial + 0.7 * static_cast<double>(k)) * 3);
         for (std::size_t k = 0; k < c.size(); ++k) c[k] = static_cast<T>(std::cos(0.9 * trial - 1.1 * static_cast<double>(k)) * 2);
-        const auto sparse_coils = Po::coil_currents_of(i), dense_coils = Ns::coil_currents(i);
+        typename Api::template CoilCurrents<T> dense_coils{};
+        typename Api::template Currents<T> dense_hat{};
+        for (std::size_t r = 0; r < c.size(); ++r)
+            for (std::size_t k = 0; k < i.size(); ++k) {
+                dense_coils[r] += K[r][k] * i[k];
+                dense_hat[k] += K[r][k] * c[r];
+            }
+        const auto sparse_coils = Api::coil_currents(i);
         for (std::size_t k = 0; k < c.size(); ++k) EXPECT_EQ(sparse_coils[k], dense_coils[k]) << "coil " << k;
-        const auto sparse_hat = Po::independent_currents_of(c), dense_hat = Ns::independent_currents(c);
+        const auto sparse_hat = Api::independent_currents(c);
         for (std::size_t k = 0; k < i.size(); ++k) EXPECT_EQ(sparse_hat[k], dense_hat[k]) << "current " << k;
     }
 }
@@ -165,29 +174,21 @@ void expect_sparse_products_exact() {
         template <typename T>                                                                                       \
         using CoilCurrents = ambc::ns::CoilCurrents<T>;                                                             \
         template <typename T>                                                                                       \
+        static const auto& K_coils() { return ambc::ns::K_coils<T>; }                                               \
+        template <typename T>                                                                                       \
         static auto coil_currents(const Currents<T>& i) { return ambc::ns::coil_currents<T>(i); }                   \
         template <typename T>                                                                                       \
         static auto independent_currents(const CoilCurrents<T>& c) { return ambc::ns::independent_currents<T>(c); } \
-    };                                                                                                              \
-    struct ns##_po {                                                                                                \
-        template <typename T>                                                                                       \
-        static auto coil_currents_of(const ambc::ns::Currents<T>& i) {                                              \
-            return ambc::ns::power_optimal::coil_currents_of<T>(i);                                                 \
-        }                                                                                                           \
-        template <typename T>                                                                                       \
-        static auto independent_currents_of(const ambc::ns::CoilCurrents<T>& c) {                                   \
-            return ambc::ns::power_optimal::independent_currents_of<T>(c);                                          \
-        }                                                                                                           \
     };
 AMBC_SPARSE_API(radial8_power)
 AMBC_SPARSE_API(radial8_fail8_power)
 #undef AMBC_SPARSE_API
 
 TEST(PowerOptimalRoundTrip, SparseCoilProductsAreTheDenseOnesExactly) {
-    expect_sparse_products_exact<double, radial8_power_api, radial8_power_po>();
-    expect_sparse_products_exact<float, radial8_power_api, radial8_power_po>();
-    expect_sparse_products_exact<double, radial8_fail8_power_api, radial8_fail8_power_po>();
-    expect_sparse_products_exact<float, radial8_fail8_power_api, radial8_fail8_power_po>();
+    expect_sparse_products_exact<double, radial8_power_api>();
+    expect_sparse_products_exact<float, radial8_power_api>();
+    expect_sparse_products_exact<double, radial8_fail8_power_api>();
+    expect_sparse_products_exact<float, radial8_fail8_power_api>();
 }
 
 }  // namespace
