@@ -47,9 +47,16 @@ constexpr bool any_infinite(const std::array<T, N>& force) noexcept {
 // infinite ones (each +-big, the rest 0), so that its direction survives and
 // its size is beyond what any table or capacity holds. Finite requests pass
 // unchanged.
+// A finite request is the common case and returns after one comparison per
+// component (|f| <= largest fails for NaN and for infinities alike): a
+// look-up's budget is some twenty nanoseconds, and the general case below
+// costs a few of them in compares and branches.
 template <typename T, std::size_t N>
 constexpr std::array<T, N> sanitized_request(const std::array<T, N>& force, T big) noexcept {
     constexpr T largest = std::numeric_limits<T>::max();
+    bool finite = true;
+    for (T f : force) finite &= (f < T(0) ? -f : f) <= largest;
+    if (finite) return force;
     const bool infinite = any_infinite(force);
     std::array<T, N> request{};
     for (std::size_t k = 0; k < N; ++k) {
