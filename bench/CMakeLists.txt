@@ -43,6 +43,21 @@ target_include_directories(bench_power_optimal PRIVATE ${AMBC_BENCH_GENERATED})
 target_compile_definitions(bench_power_optimal PRIVATE AMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(bench_power_optimal PRIVATE ambc_compiler ambc::runtime benchmark::benchmark_main)
 
+# The same header and benchmarks built for this machine's instruction set, as
+# a firmware build targets its processor: on x86-64 the baseline above is
+# SSE2 without FMA, two-operand instructions that need a copy or a load per
+# product; read both builds' figures (each with its own ratios), never mix.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-march=native AMBC_HAS_MARCH_NATIVE)
+if(AMBC_HAS_MARCH_NATIVE)
+  add_executable(bench_power_optimal_native bench_power_optimal.cpp)
+  add_dependencies(bench_power_optimal_native bench_power_optimal_headers)
+  target_include_directories(bench_power_optimal_native PRIVATE ${AMBC_BENCH_GENERATED})
+  target_compile_definitions(bench_power_optimal_native PRIVATE AMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(bench_power_optimal_native PRIVATE -march=native)
+  target_link_libraries(bench_power_optimal_native PRIVATE ambc_compiler ambc::runtime benchmark::benchmark_main)
+endif()
+
 # The load capacity's search against the one it replaced, SLSQP against Ipopt.
 add_executable(bench_load_capacity bench_load_capacity.cpp legacy_load_capacity.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/ipopt_capacity.cpp)

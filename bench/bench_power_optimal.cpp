@@ -6,6 +6,8 @@
 // derivatives); and the flux-limited table's look-up and build.
 //
 //   ./build/bench/bench_power_optimal --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// bench_power_optimal_native is this file built with -march=native (the
+// header as firmware compiled for its processor would run it).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -131,11 +133,23 @@ std::array<T, Sets> hermite_polar(const std::array<T, Angles * Magnitudes * 4 * 
     return out;
 }
 
+// The emitted table without its padding lanes: the layout the previous
+// look-up read (made before main, so the timed calls do not test a guard).
+template <typename T>
+std::array<T, po::angle_count * po::magnitude_count * 4 * r8::current_count> make_unpadded_table() {
+    std::array<T, po::angle_count * po::magnitude_count * 4 * r8::current_count> t{};
+    for (std::size_t v = 0; v < t.size() / r8::current_count; ++v)
+        for (std::size_t c = 0; c < r8::current_count; ++c) t[v * r8::current_count + c] = po::current_table<T>[v * po::current_lanes + c];
+    return t;
+}
+template <typename T>
+const auto unpadded_table = make_unpadded_table<T>();
+
 template <typename T>
 r8::Currents<T> currents_optimal(const r8::Position<T>& force) {
     const auto f = ambc::sanitized_request(force, T(1e30));
     return previous::hermite_polar<T, r8::current_count, po::angle_count, po::magnitude_count>(
-        po::table<T>, po::force_max<T> / static_cast<T>(po::magnitude_count - 1), f[0], f[1]);
+        unpadded_table<T>, po::force_max<T> / static_cast<T>(po::magnitude_count - 1), f[0], f[1]);
 }
 
 template <typename T, std::size_t Sets, std::size_t Nodes, std::size_t Magnitudes, std::size_t Segments, std::size_t Buckets>
@@ -159,7 +173,9 @@ std::array<T, Sets> capacity_polar(const std::array<T, Nodes * Magnitudes * Sets
         node[q] = n >= N ? n - N : n;
         c += a.weight[q] * capacity[node[q]];
     }
-    const auto m = ambc::detail::capacity_stencil<T, Magnitudes>(std::sqrt(f1 * f1 + f2 * f2), c);
+    T ratio = std::sqrt(f1 * f1 + f2 * f2) / c;  // the stencil as it was: C interpolated, then divided by
+    if (!(ratio < T(1))) ratio = T(1);
+    const auto m = ambc::detail::lagrange_stencil((T(1) - std::sqrt(T(1) - ratio)) * T(Magnitudes - 1), Magnitudes - 1);
     std::array<T, Sets> out{};
     for (std::size_t q = 0; q < 4; ++q)
         for (std::size_t r = 0; r < 4; ++r)
@@ -172,7 +188,7 @@ r8::CoilCurrents<T> flux_limited_coil_currents(const r8::Position<T>& force) {
     namespace fl = po::flux_limited;
     const auto f = ambc::sanitized_request(force, T(1e30));
     return previous::capacity_polar<T, r8::coil_count, fl::node_count, fl::magnitude_count, fl::segment_count, 256>(
-        fl::table<T>, fl::capacity_at_node<T>, fl::segments<T>, f[0], f[1]);
+        fl::coil_table<T>, fl::capacity_at_node<T>, fl::segments<T>, f[0], f[1]);
 }
 
 }  // namespace previous

@@ -3,9 +3,9 @@
 #include <fmt/format.h>
 
 #include <numbers>
-#include <optional>
 #include <vector>
 
+#include "ambc/interpolation.hpp"
 #include "ambc_version.hpp"
 #include "emit/cxx_codegen.hpp"
 #include "emit/cxx_literals.hpp"
@@ -30,18 +30,36 @@ std::string braced_table(const std::vector<double>& values, std::size_t width) {
 
 std::string number(double v) { return fmt::format("{:.6g}", v); }
 
-// A table in the base header's currents î = K_coils'·i, when i = K_coils·î
-// recovers every node exactly (no flux-free component in the optimal
-// currents). Then currents_optimal() is interpolation alone and the
-// coil currents cost the product; otherwise the other way round.
-std::optional<std::vector<double>> independent_values(const std::vector<double>& values, Eigen::Index sets,
-                                                      const Eigen::MatrixXd& independent_from_set) {
+// Each node vector of `width` entries in ambc::padded_lane_count(width)
+// slots, the rest 0: the layout the runtime's look-ups read whole vectors of.
+std::vector<double> padded_lanes(const std::vector<double>& values, std::size_t width) {
+    const std::size_t lanes = ambc::padded_lane_count(width);
     std::vector<double> out;
+    out.reserve(values.size() / width * lanes);
+    for (std::size_t i = 0; i < values.size(); i += width) {
+        out.insert(out.end(), values.begin() + static_cast<std::ptrdiff_t>(i),
+                   values.begin() + static_cast<std::ptrdiff_t>(i + width));
+        out.insert(out.end(), lanes - width, 0.0);
+    }
+    return out;
+}
+
+// A table in the base header's currents î = K_coils'·i, node by node, and
+// whether i = K_coils·î recovers every node exactly (no flux-free component
+// in the optimal currents).
+struct IndependentValues {
+    std::vector<double> values;
+    bool exact = true;
+};
+
+IndependentValues independent_values(const std::vector<double>& values, Eigen::Index sets,
+                                     const Eigen::MatrixXd& independent_from_set) {
+    IndependentValues out;
     for (std::size_t i = 0; i < values.size(); i += static_cast<std::size_t>(sets)) {
         const Eigen::Map<const Eigen::VectorXd> v(values.data() + i, sets);
         const Eigen::VectorXd hat = independent_from_set * v;
-        if ((independent_from_set.transpose() * hat - v).norm() > 1e-12 * std::max(1.0, v.norm())) return std::nullopt;
-        for (Eigen::Index c = 0; c < hat.size(); ++c) out.push_back(hat(c));
+        if ((independent_from_set.transpose() * hat - v).norm() > 1e-12 * std::max(1.0, v.norm())) out.exact = false;
+        for (Eigen::Index c = 0; c < hat.size(); ++c) out.values.push_back(hat(c));
     }
     return out;
 }
@@ -58,6 +76,24 @@ std::vector<double> over_all_coils(const std::vector<double>& values, const mode
         out.insert(out.end(), node.begin(), node.end());
     }
     return out;
+}
+
+// The two tables' context under `prefix`: current_/coil_ lanes, value
+// counts and values, padded (padded_lanes).
+void table_context(TemplateContext& context, const std::string& prefix, const std::vector<double>& set_values,
+                   Eigen::Index sets, const model::MagneticModel& model, const solve::PowerOptimalSolution& solution) {
+    const auto hat = independent_values(set_values, sets, solution.independent_from_set);
+    context.set(prefix + "stores_independent", data(hat.exact));
+    context.set(prefix + "stores_sets", data(!hat.exact));
+    const std::size_t currents = model.current_count, coils = model.actuator.coils.sets.size();
+    const auto current_values = padded_lanes(hat.values, currents);
+    const auto coil_values = padded_lanes(over_all_coils(set_values, model), coils);
+    context.set(prefix + "current_lanes", std::to_string(ambc::padded_lane_count(currents)));
+    context.set(prefix + "coil_lanes", std::to_string(ambc::padded_lane_count(coils)));
+    context.set(prefix + "current_value_count", std::to_string(current_values.size()));
+    context.set(prefix + "coil_value_count", std::to_string(coil_values.size()));
+    context.set(prefix + "current_table", braced_table(current_values, ambc::padded_lane_count(currents)));
+    context.set(prefix + "coil_table", braced_table(coil_values, ambc::padded_lane_count(coils)));
 }
 
 std::string braced_indices(const std::vector<int>& v) {
@@ -79,6 +115,7 @@ void flux_limited_context(TemplateContext& context, const model::MagneticModel& 
     context.set("fl_magnitudes", std::to_string(t.magnitudes));
     context.set("fl_segments", std::to_string(t.segments.size()));
     context.set("fl_capacity", braced_row(t.capacity));
+    context.set("fl_inverse_capacity", braced_row(t.inverse_capacity));
     // The runtime's segment index (ambc::CapacitySegments), as solve/ built it.
     const auto& index = t.segment_index;
     const auto ints = [](const auto& v) { return std::vector<int>(v.begin(), v.end()); };
@@ -101,12 +138,7 @@ void flux_limited_context(TemplateContext& context, const model::MagneticModel& 
                                     t.capacity.size(), t.segments.size(), t.magnitudes)
                       : fmt::format("{} magnitudes towards +{} and -{} each, cubic Lagrange in t", t.magnitudes,
                                     model.actuator.dofs[0].name, model.actuator.dofs[0].name));
-    const auto hat = independent_values(t.values, t.set_count, solution.independent_from_set);
-    context.set("fl_stores_independent", data(hat.has_value()));
-    context.set("fl_stores_sets", data(!hat.has_value()));
-    const std::vector<double> values = hat ? *hat : over_all_coils(t.values, model);
-    context.set("fl_value_count", std::to_string(values.size()));
-    context.set("fl_table", braced_table(values, hat ? model.current_count : model.actuator.coils.sets.size()));
+    table_context(context, "fl_", t.values, t.set_count, model, solution);
 }
 
 }  // namespace
@@ -174,13 +206,7 @@ GeneratedFile emit_power_optimal_header(const model::MagneticModel& model, const
     context.set("step", scalar_literal(h));
     const std::vector<double> bias = over_all_coils(std::vector<double>(p.bias.data(), p.bias.data() + p.bias.size()), model);
     context.set("bias", braced_row(Eigen::Map<const Eigen::VectorXd>(bias.data(), static_cast<Eigen::Index>(bias.size()))));
-    const auto hat = independent_values(t.values, t.set_count, solution.independent_from_set);
-    context.set("stores_independent", data(hat.has_value()));
-    context.set("stores_sets", data(!hat.has_value()));
-    const std::size_t width = hat ? model.current_count : model.actuator.coils.sets.size();
-    const std::vector<double> values = hat ? *hat : over_all_coils(t.values, model);
-    context.set("value_count", std::to_string(values.size()));
-    context.set("table", braced_table(values, width));
+    table_context(context, "", t.values, t.set_count, model, solution);
     flux_limited_context(context, model, solution, unit);
     return {a.name + "/" + a.name + "_power_optimal.hpp", render_template("power_optimal.hpp.mustache", context)};
 }

@@ -5,10 +5,13 @@
 // finer than the table, for T = double; T = float agrees with it.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <vector>
 
 #include "horseshoe1dof_power/horseshoe1dof_power_power_optimal.hpp"
 #include "radial8_fail8_power/radial8_fail8_power_power_optimal.hpp"
+#include "radial12_alt_power/radial12_alt_power_power_optimal.hpp"
 #include "radial8_power/radial8_power_power_optimal.hpp"
 
 namespace {
@@ -26,7 +29,7 @@ TEST(PowerOptimalRoundTrip, EightPoleForceWithinATenthOfAPercent) {
         }
     EXPECT_LT(worst, 1e-3);
     // Default resolution: the table alone fits in 64 KiB.
-    EXPECT_LE(sizeof(po::table<double>), 64U * 1024U);
+    EXPECT_LE(sizeof(po::current_table<double>), 64U * 1024U);
 }
 
 TEST(PowerOptimalRoundTrip, EightPoleZeroForceIsTheBiasAndFloatAgrees) {
@@ -192,3 +195,84 @@ TEST(PowerOptimalRoundTrip, SparseCoilProductsAreTheDenseOnesExactly) {
 }
 
 }  // namespace
+
+namespace {
+
+// Forces inside both tables' reach, spread over every angle cell.
+template <typename Position>
+std::vector<Position> spread_forces(double largest) {
+    std::vector<Position> out;
+    for (int a = 0; a < 97; ++a)
+        for (int m = 0; m <= 13; ++m) {
+            const double theta = (a + 0.29) * 2 * 3.14159265358979323846 / 97, s = largest * (m + 0.5) / 14;
+            out.push_back({{s * std::cos(theta), s * std::sin(theta)}});
+        }
+    return out;
+}
+
+}  // namespace
+
+TEST(PowerOptimalRoundTrip, CurrentAndCoilTablesAreOneInverse) {
+    // Each look-up reads its own table (current_table in î, coil_table in
+    // coil currents), so that neither pays for a product with K_coils; the
+    // two are the same interpolant up to rounding, as interpolation commutes
+    // with the linear map between them.
+    namespace r8 = ambc::radial8_power;
+    namespace po = r8::power_optimal;
+    namespace fl = po::flux_limited;
+    double worst = 0, worst_flux_limited = 0;
+    for (const auto& f : spread_forces<r8::Position<double>>(po::force_max<double>)) {
+        const auto coils = po::coil_currents_optimal(f), through = r8::coil_currents(po::currents_optimal(f));
+        for (std::size_t c = 0; c < r8::coil_count; ++c) worst = std::max(worst, std::abs(coils[c] - through[c]));
+    }
+    for (const auto& f : spread_forces<r8::Position<double>>(679.0)) {
+        const auto hat = fl::currents(f), through = r8::independent_currents(fl::coil_currents(f));
+        for (std::size_t c = 0; c < r8::current_count; ++c)
+            worst_flux_limited = std::max(worst_flux_limited, std::abs(hat[c] - through[c]));
+    }
+    EXPECT_LT(worst, 1e-12);  // [A], currents of a few A
+    EXPECT_LT(worst_flux_limited, 1e-12);
+    EXPECT_GT(worst + worst_flux_limited, 0.0);  // two tables, not one read twice
+}
+
+TEST(PowerOptimalRoundTrip, CoilTableWithAFluxFreePartMakesTheSameForce) {
+    // radial12_alt_power: the optimal coil currents have a flux-free part
+    // (the NSNS bias over poles of two turn counts), which the î table
+    // cannot hold; the two tables still make one force.
+    namespace r12 = ambc::radial12_alt_power;
+    namespace po = r12::power_optimal;
+    double worst = 0, flux_free = 0;
+    for (const auto& f : spread_forces<r12::Position<double>>(po::force_max<double>)) {
+        const auto coils = po::coil_currents_optimal(f);
+        const auto from_coils = r12::force(r12::independent_currents(coils), r12::nominal_position<double>);
+        const auto from_hat = r12::force(po::currents_optimal(f), r12::nominal_position<double>);
+        worst = std::max(worst, std::hypot(from_coils[0] - from_hat[0], from_coils[1] - from_hat[1]));
+        const auto back = r12::coil_currents(po::currents_optimal(f));
+        for (std::size_t c = 0; c < r12::coil_count; ++c) flux_free = std::max(flux_free, std::abs(coils[c] - back[c]));
+    }
+    EXPECT_LT(worst, 1e-9 * po::force_max<double>);
+    EXPECT_GT(flux_free, 1e-3);  // [A]: the coil table keeps what î drops
+}
+
+TEST(PowerOptimalRoundTrip, PaddingLanesAreZeroAndChangeNoBit) {
+    // current_table stores 7 currents in 8 slots (ambc::padded_lane_count):
+    // the 8th is 0, and the runtime's look-up over the padded table gives
+    // the same bits as over the table without it.
+    namespace r8 = ambc::radial8_power;
+    namespace po = r8::power_optimal;
+    static_assert(po::current_lanes == 8 && r8::current_count == 7);
+    constexpr std::size_t vectors = po::current_table<double>.size() / po::current_lanes;
+    static std::array<double, vectors * r8::current_count> unpadded{};
+    for (std::size_t v = 0; v < vectors; ++v) {
+        EXPECT_EQ(po::current_table<double>[v * po::current_lanes + 7], 0.0);
+        for (std::size_t c = 0; c < r8::current_count; ++c)
+            unpadded[v * r8::current_count + c] = po::current_table<double>[v * po::current_lanes + c];
+    }
+    const double step = po::force_max<double> / (po::magnitude_count - 1);
+    for (const auto& f : spread_forces<r8::Position<double>>(1.1 * po::force_max<double>)) {
+        const auto padded = po::currents_optimal(f);
+        const auto plain = ambc::hermite_polar<double, r8::current_count, po::angle_count, po::magnitude_count>(
+            unpadded, step, f[0], f[1]);
+        for (std::size_t c = 0; c < r8::current_count; ++c) ASSERT_EQ(padded[c], plain[c]);
+    }
+}

@@ -78,12 +78,12 @@ VectorXd interpolate_flux_limited(const FluxLimitedTable& t, const VectorXd& for
     const auto sets = static_cast<std::size_t>(t.set_count), magnitudes = static_cast<std::size_t>(t.magnitudes);
     double c = 0;
     if (t.dof_count == 1) {
-        c = ambc::detail::capacity_line(t.values.data(), sets, magnitudes, t.capacity.data(), force(0), out.data());
+        c = ambc::detail::capacity_line(t.values.data(), sets, magnitudes, t.inverse_capacity.data(), force(0), out.data());
     } else {
         const auto& x = t.segment_index;
         const ambc::detail::SegmentView<double> view{x.start.data(), x.cells_per_unit.data(), x.first_node.data(),
                                                      x.cells.data(), x.bucket.data()};
-        c = ambc::detail::capacity_polar(t.values.data(), sets, t.capacity.size(), magnitudes, t.capacity.data(), view,
+        c = ambc::detail::capacity_polar(t.values.data(), sets, t.capacity.size(), magnitudes, t.inverse_capacity.data(), view,
                                          x.start.size(), x.bucket.size(), force(0), force(1), out.data());
     }
     if (capacity) *capacity = c;
@@ -137,11 +137,13 @@ FluxLimitedTable build_flux_limited_table(const PowerOptimalProblem& p, const Fl
     t.magnitudes = magnitudes;
     const auto adopt = [&](const std::vector<const RayNodesAtCapacity*>& nodes) {
         t.capacity.clear();
+        t.inverse_capacity.clear();
         t.values.clear();
         t.max_residual = t.node_flux_ratio = 0;
         for (const auto* n : nodes) {
             if (!n->failure.empty()) throw PowerOptimalError(n->failure);
             t.capacity.push_back(n->capacity);
+            t.inverse_capacity.push_back(1 / n->capacity);
             t.values.insert(t.values.end(), n->values.begin(), n->values.end());
             t.max_residual = std::max(t.max_residual, n->residual);
             t.node_flux_ratio = std::max(t.node_flux_ratio, n->flux_ratio);

@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "ambc/interpolation.hpp"
 #include "solve/power_optimal/power_optimal.hpp"
 
 namespace ambc::solve {
@@ -52,6 +53,7 @@ struct FluxLimitedTable {
     std::vector<double> node_diamond;     // D of every angle node, ascending from segments[0].start
     std::vector<double> corner_angles;    // θ of the corners of C(θ) [rad, 0..2π)
     std::vector<double> capacity;         // C at every angle node [N]
+    std::vector<double> inverse_capacity; // 1/C at every angle node [1/N]: what the look-up interpolates
     std::vector<double> values;           // (node·M + m)·sets + c: set currents [A]
     double min_capacity = 0, max_capacity = 0;
     double max_residual = 0;              // worst relative residual of the constrained conditions at the nodes
@@ -72,7 +74,7 @@ struct FluxLimitedTable {
 };
 
 // The runtime's bucket count (ambc::CapacitySegments' default).
-inline constexpr std::size_t segment_bucket_count = 256;
+inline constexpr std::size_t segment_bucket_count = ambc::default_segment_buckets;
 
 // Fills table.segment_index from table.segments.
 void index_segments(FluxLimitedTable& table);

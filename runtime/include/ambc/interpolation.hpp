@@ -9,6 +9,10 @@
 //         Lagrange; see solve/power_optimal/flux_limited_table.hpp.
 // Derivatives are stored pre-scaled to one cell, so the interpolant is a
 // sum of table entries times Hermite weights and nothing else.
+// Each vector of Sets entries is stored in Lanes >= Sets slots, the rest 0
+// (padded_lane_count: the emitted tables use it), so that a look-up is whole
+// SIMD vectors with no scalar tail: with 7 currents, 8 lanes are 4 SSE2,
+// 2 AVX2 or 1 AVX-512 operation per product where 7 took 3 + 1 or 1 + 1.
 //
 // These kernels exist once: the compiler builds and checks its tables with
 // them (solve/power_optimal/power_optimal_inverse.cpp, solve/power_optimal/flux_limited_table.cpp), so a
@@ -25,6 +29,12 @@
 #include <type_traits>
 
 namespace ambc {
+
+// The slots a table vector of `sets` entries takes: rounded up to even, so
+// that no x86 vector width leaves a scalar remainder (an odd remainder is
+// a scalar operation per product; an even one a 2-lane one) and at most one
+// slot a vector is spent on it.
+constexpr std::size_t padded_lane_count(std::size_t sets) noexcept { return sets + (sets & 1); }
 
 namespace detail {
 
@@ -67,9 +77,10 @@ constexpr std::size_t cell_index(T v) noexcept {
     return static_cast<std::size_t>(static_cast<int>(v));
 }
 
-// The line layout's look-up into out[0 .. sets); nodes >= 2.
-template <typename T, typename Sets, typename Nodes>
-constexpr void hermite_line(const T* table, Sets sets, Nodes nodes, T x_min, T step, T x, T* out) noexcept {
+// The line layout's look-up into out[0 .. lanes) (the table's vector
+// stride, >= the set count: the padding lanes come out 0); nodes >= 2.
+template <typename T, typename Lanes, typename Nodes>
+constexpr void hermite_line(const T* table, Lanes lanes, Nodes nodes, T x_min, T step, T x, T* out) noexcept {
     const std::size_t last = static_cast<std::size_t>(nodes) - 1;
     T v = (x - x_min) * (T(1) / step);
     if (!(v > T(0))) v = T(0);  // also catches NaN
@@ -77,19 +88,19 @@ constexpr void hermite_line(const T* table, Sets sets, Nodes nodes, T x_min, T s
     std::size_t m = detail::cell_index(v);
     if (m > last - 1) m = last - 1;
     const auto w = detail::hermite_weights(v - static_cast<T>(m));
-    const std::size_t S = static_cast<std::size_t>(sets);
+    const std::size_t S = static_cast<std::size_t>(lanes);
     const T* node = table + m * 2 * S;
     for (std::size_t c = 0; c < S; ++c)
         out[c] = (w.value0 * node[c] + w.slope0 * node[S + c]) + (w.value1 * node[2 * S + c] + w.slope1 * node[3 * S + c]);
 }
 
-// The polar layout's look-up into out[0 .. sets); angles a
-// multiple of 4, magnitudes >= 2.
-template <typename T, typename Sets, typename Angles, typename Magnitudes>
-inline void hermite_polar(const T* table, Sets sets, Angles angles, Magnitudes magnitudes, T step, T f1, T f2,
+// The polar layout's look-up into out[0 .. lanes) (the vector stride, as
+// for the line); angles a multiple of 4, magnitudes >= 2.
+template <typename T, typename Lanes, typename Angles, typename Magnitudes>
+inline void hermite_polar(const T* table, Lanes lanes, Angles angles, Magnitudes magnitudes, T step, T f1, T f2,
                           T* out) noexcept {
     const std::size_t A = static_cast<std::size_t>(angles), M = static_cast<std::size_t>(magnitudes);
-    const std::size_t S = static_cast<std::size_t>(sets);
+    const std::size_t S = static_cast<std::size_t>(lanes);
     const T cells_per_quadrant = T(A / 4);
     T u = detail::diamond_angle(f2, f1) * cells_per_quadrant;
     if (!(u > T(0))) u = T(0);
@@ -126,13 +137,26 @@ inline void hermite_polar(const T* table, Sets sets, Angles angles, Magnitudes m
 
 }  // namespace detail
 
-// x outside [x_min, x_min + (Nodes−1)·h] is clamped to the nearest end.
-template <typename T, std::size_t Sets, std::size_t Nodes>
-constexpr std::array<T, Sets> hermite_line(const std::array<T, Nodes * 2 * Sets>& table, T x_min, T step, T x) noexcept {
-    static_assert(Nodes >= 2, "a line table needs two nodes");
+namespace detail {
+
+template <typename T, std::size_t Sets, std::size_t Lanes>
+constexpr std::array<T, Sets> first_lanes(const std::array<T, Lanes>& all) noexcept {
     std::array<T, Sets> out{};
-    detail::hermite_line(table.data(), detail::Fixed<Sets>{}, detail::Fixed<Nodes>{}, x_min, step, x, out.data());
+    for (std::size_t c = 0; c < Sets; ++c) out[c] = all[c];
     return out;
+}
+
+}  // namespace detail
+
+// x outside [x_min, x_min + (Nodes−1)·h] is clamped to the nearest end.
+// Lanes: the table's vector stride (padded_lane_count(Sets) in emitted code).
+template <typename T, std::size_t Sets, std::size_t Nodes, std::size_t Lanes = Sets>
+constexpr std::array<T, Sets> hermite_line(const std::array<T, Nodes * 2 * Lanes>& table, T x_min, T step, T x) noexcept {
+    static_assert(Nodes >= 2, "a line table needs two nodes");
+    static_assert(Lanes >= Sets, "a table vector holds every set");
+    std::array<T, Lanes> out{};
+    detail::hermite_line(table.data(), detail::Fixed<Lanes>{}, detail::Fixed<Nodes>{}, x_min, step, x, out.data());
+    return detail::first_lanes<T, Sets>(out);
 }
 
 // (f1, f2) in polar form: magnitude clamped to s_max = (Magnitudes−1)·h,
@@ -140,15 +164,16 @@ constexpr std::array<T, Sets> hermite_line(const std::array<T, Nodes * 2 * Sets>
 // The angle's division and the magnitude's square root do not depend on each
 // other, and 1/step is a constant of the table (a multiply, not a second
 // division after the square root).
-template <typename T, std::size_t Sets, std::size_t Angles, std::size_t Magnitudes>
-inline std::array<T, Sets> hermite_polar(const std::array<T, Angles * Magnitudes * 4 * Sets>& table, T step, T f1,
+template <typename T, std::size_t Sets, std::size_t Angles, std::size_t Magnitudes, std::size_t Lanes = Sets>
+inline std::array<T, Sets> hermite_polar(const std::array<T, Angles * Magnitudes * 4 * Lanes>& table, T step, T f1,
                                          T f2) noexcept {
     static_assert(Angles >= 2 && Magnitudes >= 2, "a polar table needs two angles and two magnitudes");
     static_assert(Angles % 4 == 0, "a polar table's cells never span two quadrants");
-    std::array<T, Sets> out{};
-    detail::hermite_polar(table.data(), detail::Fixed<Sets>{}, detail::Fixed<Angles>{}, detail::Fixed<Magnitudes>{},
+    static_assert(Lanes >= Sets, "a table vector holds every set");
+    std::array<T, Lanes> out{};
+    detail::hermite_polar(table.data(), detail::Fixed<Lanes>{}, detail::Fixed<Angles>{}, detail::Fixed<Magnitudes>{},
                           step, f1, f2, out.data());
-    return out;
+    return detail::first_lanes<T, Sets>(out);
 }
 
 namespace detail {
@@ -177,18 +202,16 @@ constexpr LagrangeStencil<T> lagrange_stencil(T u, std::size_t cells) noexcept {
 }
 
 // The magnitude stencil of a flux-limited row: t of |f| = C·ρ(t),
-// ρ(t) = 1 − (1 − t)², the magnitude clamped to the capacity.
+// ρ(t) = 1 − (1 − t)², the magnitude clamped to the capacity. It takes 1/C:
+// the look-up's chain from the force's angle to its currents already holds
+// a division (the diamond angle) and a square root, and a second division
+// there costs more than the rest of the index arithmetic.
 template <typename T, typename Magnitudes>
-inline LagrangeStencil<T> capacity_stencil(T magnitude, T capacity, Magnitudes magnitudes) noexcept {
-    T ratio = magnitude / capacity;
+inline LagrangeStencil<T> capacity_stencil(T magnitude, T inverse_capacity, Magnitudes magnitudes) noexcept {
+    T ratio = magnitude * inverse_capacity;
     if (!(ratio < T(1))) ratio = T(1);
     const std::size_t cells = static_cast<std::size_t>(magnitudes) - 1;
     return detail::lagrange_stencil((T(1) - std::sqrt(T(1) - ratio)) * T(cells), cells);
-}
-
-template <typename T, std::size_t Magnitudes>
-inline LagrangeStencil<T> capacity_stencil(T magnitude, T capacity) noexcept {
-    return detail::capacity_stencil(magnitude, capacity, Fixed<Magnitudes>{});
 }
 
 // CapacitySegments (below) at sizes known at run time.
@@ -213,14 +236,16 @@ constexpr void segment_buckets(const T* start, std::size_t segments, std::size_t
     }
 }
 
-// The flux-limited polar look-up into out[0 .. sets); returns
-// the capacity of the force's direction.
-template <typename T, typename Sets, typename Nodes, typename Magnitudes, typename Segments, typename Buckets>
-inline T capacity_polar(const T* table, Sets sets, Nodes nodes, Magnitudes magnitudes, const T* capacity,
+// The flux-limited polar look-up into out[0 .. lanes) (the vector stride);
+// inverse_capacity holds 1/C at every angle node, interpolated across them
+// as the currents are; returns the capacity of the force's direction, 1
+// over that interpolant (the clamp's boundary exactly).
+template <typename T, typename Lanes, typename Nodes, typename Magnitudes, typename Segments, typename Buckets>
+inline T capacity_polar(const T* table, Lanes lanes, Nodes nodes, Magnitudes magnitudes, const T* inverse_capacity,
                         const SegmentView<T>& segments, Segments segment_count, Buckets buckets, T f1, T f2,
                         T* out) noexcept {
     const std::size_t N = static_cast<std::size_t>(nodes), M = static_cast<std::size_t>(magnitudes);
-    const std::size_t S = static_cast<std::size_t>(sets), G = static_cast<std::size_t>(segment_count);
+    const std::size_t S = static_cast<std::size_t>(lanes), G = static_cast<std::size_t>(segment_count);
     const std::size_t B = static_cast<std::size_t>(buckets);
     T d = detail::diamond_angle(f2, f1);
     if (d < segments.start[0]) d += T(4);
@@ -233,13 +258,13 @@ inline T capacity_polar(const T* table, Sets sets, Nodes nodes, Magnitudes magni
     while (g + 1 < G && d >= segments.start[g + 1]) ++g;
     const auto a = detail::lagrange_stencil((d - segments.start[g]) * segments.cells_per_unit[g], segments.cells[g]);
     std::size_t node[4];
-    T c = T(0);
     for (std::size_t q = 0; q < 4; ++q) {
         std::size_t n = segments.first_node[g] + a.first + q;
         node[q] = n >= N ? n - N : n;
-        c += a.weight[q] * capacity[node[q]];
     }
-    const auto m = detail::capacity_stencil(std::sqrt(f1 * f1 + f2 * f2), c, magnitudes);
+    const T inverse_c = (a.weight[0] * inverse_capacity[node[0]] + a.weight[1] * inverse_capacity[node[1]]) +
+                        (a.weight[2] * inverse_capacity[node[2]] + a.weight[3] * inverse_capacity[node[3]]);
+    const auto m = detail::capacity_stencil(std::sqrt(f1 * f1 + f2 * f2), inverse_c, magnitudes);
     // Along each angle node's row (four adjacent magnitudes), then across the
     // four rows: short sums per output, 8 weights, not 16 products of them.
     const T* row[4];
@@ -251,21 +276,21 @@ inline T capacity_polar(const T* table, Sets sets, Nodes nodes, Magnitudes magni
                        (m.weight[2] * row[q][2 * S + k] + m.weight[3] * row[q][3 * S + k]);
         out[k] = (a.weight[0] * along[0] + a.weight[1] * along[1]) + (a.weight[2] * along[2] + a.weight[3] * along[3]);
     }
-    return c;
+    return T(1) / inverse_c;
 }
 
-// The flux-limited line look-up into out[0 .. sets); returns
-// the capacity of the force's direction.
-template <typename T, typename Sets, typename Magnitudes>
-inline T capacity_line(const T* table, Sets sets, Magnitudes magnitudes, const T* capacity, T f, T* out) noexcept {
+// The flux-limited line look-up into out[0 .. lanes) (the vector stride),
+// 1/C of each ray in inverse_capacity; returns the capacity of the force's
+// direction.
+template <typename T, typename Lanes, typename Magnitudes>
+inline T capacity_line(const T* table, Lanes lanes, Magnitudes magnitudes, const T* inverse_capacity, T f, T* out) noexcept {
     const std::size_t node = f < T(0) ? 1 : 0;
-    const T c = capacity[node];
-    const auto m = detail::capacity_stencil(f < T(0) ? -f : f, c, magnitudes);
-    const std::size_t M = static_cast<std::size_t>(magnitudes), S = static_cast<std::size_t>(sets);
+    const auto m = detail::capacity_stencil(f < T(0) ? -f : f, inverse_capacity[node], magnitudes);
+    const std::size_t M = static_cast<std::size_t>(magnitudes), S = static_cast<std::size_t>(lanes);
     const T* row = table + (node * M + m.first) * S;
     for (std::size_t k = 0; k < S; ++k)
         out[k] = (m.weight[0] * row[k] + m.weight[1] * row[S + k]) + (m.weight[2] * row[2 * S + k] + m.weight[3] * row[3 * S + k]);
-    return c;
+    return T(1) / inverse_capacity[node];
 }
 
 }  // namespace detail
@@ -277,7 +302,9 @@ inline T capacity_line(const T* table, Sets sets, Magnitudes magnitudes, const T
 // segment's first; indices wrap around the circle).
 // bucket[b] is the segment holding D = start[0] + b·4/Buckets, so that
 // finding the segment costs a multiply and rarely a step, not a search.
-template <typename T, std::size_t Segments, std::size_t Buckets = 256>
+inline constexpr std::size_t default_segment_buckets = 256;
+
+template <typename T, std::size_t Segments, std::size_t Buckets = default_segment_buckets>
 struct CapacitySegments {
     std::array<T, Segments> start;
     std::array<T, Segments> cells_per_unit;
@@ -287,38 +314,42 @@ struct CapacitySegments {
 };
 
 // Flux-limited look-up, two dofs: node (a, m) holds the currents at
-// |f| = capacity[a]·ρ(m/(Magnitudes − 1)) towards angle node a (ρ above). The capacity
-// of the force's direction is interpolated with the same angle weights (and
+// |f| = C_a·ρ(m/(Magnitudes − 1)) towards angle node a (ρ above),
+// inverse_capacity[a] = 1/C_a. The inverse capacity of the force's direction
+// is interpolated with the same angle weights (the capacity, its inverse, is
 // written to *capacity_out when asked); a larger magnitude is clamped to it,
 // direction kept.
-template <typename T, std::size_t Sets, std::size_t Nodes, std::size_t Magnitudes, std::size_t Segments, std::size_t Buckets>
-inline std::array<T, Sets> capacity_polar(const std::array<T, Nodes * Magnitudes * Sets>& table,
-                                          const std::array<T, Nodes>& capacity,
+template <typename T, std::size_t Sets, std::size_t Nodes, std::size_t Magnitudes, std::size_t Segments, std::size_t Buckets,
+          std::size_t Lanes = Sets>
+inline std::array<T, Sets> capacity_polar(const std::array<T, Nodes * Magnitudes * Lanes>& table,
+                                          const std::array<T, Nodes>& inverse_capacity,
                                           const CapacitySegments<T, Segments, Buckets>& segments, T f1, T f2,
                                           T* capacity_out = nullptr) noexcept {
     static_assert(Magnitudes >= 4 && Segments >= 1 && Segments < 65536 && Buckets >= 1,
                   "a flux-limited table needs 4 magnitudes and a segment");
+    static_assert(Lanes >= Sets, "a table vector holds every set");
     const detail::SegmentView<T> view{segments.start.data(), segments.cells_per_unit.data(), segments.first_node.data(),
                                       segments.cells.data(), segments.bucket.data()};
-    std::array<T, Sets> out{};
-    const T c = detail::capacity_polar(table.data(), detail::Fixed<Sets>{}, detail::Fixed<Nodes>{},
-                                       detail::Fixed<Magnitudes>{}, capacity.data(), view, detail::Fixed<Segments>{},
+    std::array<T, Lanes> out{};
+    const T c = detail::capacity_polar(table.data(), detail::Fixed<Lanes>{}, detail::Fixed<Nodes>{},
+                                       detail::Fixed<Magnitudes>{}, inverse_capacity.data(), view, detail::Fixed<Segments>{},
                                        detail::Fixed<Buckets>{}, f1, f2, out.data());
     if (capacity_out) *capacity_out = c;
-    return out;
+    return detail::first_lanes<T, Sets>(out);
 }
 
 // Flux-limited look-up, one dof: node 0 is the ray f > 0, node 1 the ray
-// f < 0, each as a row of the polar layout.
-template <typename T, std::size_t Sets, std::size_t Magnitudes>
-inline std::array<T, Sets> capacity_line(const std::array<T, 2 * Magnitudes * Sets>& table,
-                                         const std::array<T, 2>& capacity, T f, T* capacity_out = nullptr) noexcept {
+// f < 0, each as a row of the polar layout; inverse_capacity as above.
+template <typename T, std::size_t Sets, std::size_t Magnitudes, std::size_t Lanes = Sets>
+inline std::array<T, Sets> capacity_line(const std::array<T, 2 * Magnitudes * Lanes>& table,
+                                         const std::array<T, 2>& inverse_capacity, T f, T* capacity_out = nullptr) noexcept {
     static_assert(Magnitudes >= 4, "a flux-limited table needs 4 magnitudes");
-    std::array<T, Sets> out{};
-    const T c = detail::capacity_line(table.data(), detail::Fixed<Sets>{}, detail::Fixed<Magnitudes>{}, capacity.data(),
-                                      f, out.data());
+    static_assert(Lanes >= Sets, "a table vector holds every set");
+    std::array<T, Lanes> out{};
+    const T c = detail::capacity_line(table.data(), detail::Fixed<Lanes>{}, detail::Fixed<Magnitudes>{},
+                                      inverse_capacity.data(), f, out.data());
     if (capacity_out) *capacity_out = c;
-    return out;
+    return detail::first_lanes<T, Sets>(out);
 }
 
 // y = Σ_c x[c]·columns[c]: a matrix product from the matrix's columns, each
