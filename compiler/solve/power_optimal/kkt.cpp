@@ -93,7 +93,15 @@ EquilibratedLu::EquilibratedLu(const MatrixXd& j) : row_(j.rows()), col_(j.cols(
     rcond_ = lu_.rcond();
 }
 
-VectorXd EquilibratedLu::solve(const VectorXd& rhs) const { return col_.cwiseProduct(lu_.solve(row_.cwiseProduct(rhs))); }
+// In place after the first product: Eigen permutes and back-substitutes a
+// solve's destination in place, so this is one heap vector (the result),
+// not three; the table build solves three times a node.
+VectorXd EquilibratedLu::solve(const VectorXd& rhs) const {
+    VectorXd x = row_.cwiseProduct(rhs);
+    x = lu_.solve(x);
+    x.array() *= col_.array();
+    return x;
+}
 
 KktNewtonResult kkt_newton(const KktConditions& conditions, const VectorXd& force, VectorXd& z,
                            const KktNewtonSettings& settings) {
@@ -215,11 +223,16 @@ VectorXd second_sensitivity_rhs(const PowerOptimalProblem& p, const VectorXd& za
                                 const VectorXd& db_rhs) {
     const Eigen::Index s = p.set_count(), k = p.dof_count();
     VectorXd coupling = VectorXd::Zero(s + k);
+    // The table build runs this at every node; the two products, once each
+    // and into vectors made once, were five heap temporaries a dof.
+    VectorXd y_za(s), y_zb(s);
     for (Eigen::Index d = 0; d < k; ++d) {
         const auto& y = p.Y[static_cast<std::size_t>(d)];
+        y_za.noalias() = y * za.head(s);
+        y_zb.noalias() = y * zb.head(s);
         // top-left block Σ λ_d Y_d varies with λ_b; columns Y_d i vary with i_b; rows 2 i'Y_d too.
-        coupling.head(s) += zb(s + d) * (y * za.head(s)) + za(s + d) * (y * zb.head(s));
-        coupling(s + d) = 2 * zb.head(s).dot(y * za.head(s));
+        coupling.head(s) += zb(s + d) * y_za + za(s + d) * y_zb;
+        coupling(s + d) = 2 * zb.head(s).dot(y_za);
     }
     return db_rhs - coupling;
 }
