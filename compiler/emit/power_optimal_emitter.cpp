@@ -93,7 +93,13 @@ void table_context(TemplateContext& context, const std::string& prefix, const st
     context.set(prefix + "current_value_count", std::to_string(current_values.size()));
     context.set(prefix + "coil_value_count", std::to_string(coil_values.size()));
     context.set(prefix + "current_table", braced_table(current_values, ambc::padded_lane_count(currents)));
-    context.set(prefix + "coil_table", braced_table(coil_values, ambc::padded_lane_count(coils)));
+    // Equal to the last bit where K_coils selects coils (one pole a coil, no
+    // series sets; a failed coil's 0 falls in the padding): one table, the
+    // coil table a reference to it.
+    const bool shared = current_values == coil_values;
+    context.set(prefix + "coil_table_shared", data(shared));
+    context.set(prefix + "coil_table_separate", data(!shared));
+    if (!shared) context.set(prefix + "coil_table", braced_table(coil_values, ambc::padded_lane_count(coils)));
 }
 
 std::string braced_indices(const std::vector<int>& v) {

@@ -90,6 +90,9 @@ TEST(PowerOptimalRoundTrip, OneDofCoversPlusAndMinusForceMax) {
         worst = std::max(worst, std::abs(made[0] - f[0]) / fmax);
     }
     EXPECT_LT(worst, 1e-3);
+    // Two coils of one pole each: î are the coil currents, so the header
+    // holds one table under both names.
+    EXPECT_EQ(&po::coil_table<double>, &po::current_table<double>);
     // i2(f) = i1(−f) (power paper, Figure 3).
     const auto plus = po::coil_currents_optimal<double>({{0.3 * fmax}});
     const auto minus = po::coil_currents_optimal<double>({{-0.3 * fmax}});
