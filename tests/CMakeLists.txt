@@ -190,6 +190,16 @@ target_link_libraries(ambc_firmware_tests PRIVATE ambc::runtime GTest::gtest_mai
 target_compile_options(ambc_firmware_tests PRIVATE ${AMBC_GENERATED_CODE_FLAGS})
 gtest_discover_tests(ambc_firmware_tests DISCOVERY_TIMEOUT 60)
 
+# Firmware carries the tables it calls: one look-up, one table in the object.
+add_library(one_table_footprint OBJECT firmware/one_table_footprint.cpp)
+add_dependencies(one_table_footprint roundtrip_headers)
+target_include_directories(one_table_footprint PRIVATE ${AMBC_ROUNDTRIP_DIR})
+target_link_libraries(one_table_footprint PRIVATE ambc::runtime)
+target_compile_options(one_table_footprint PRIVATE ${AMBC_GENERATED_CODE_FLAGS})
+add_test(NAME table_footprint
+  COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECT=$<TARGET_OBJECTS:one_table_footprint>"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/footprint_check.cmake)
+
 # The command line given hostile input: files that are not files, exit codes,
 # no output from a refused spec, and every standard-library macro of the
 # build's compiler refused as a name (scripts/standard-macros.sh).
