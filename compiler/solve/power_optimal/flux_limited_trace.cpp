@@ -149,8 +149,13 @@ FluxLimitedRay trace_flux_limited(const PowerOptimalProblem& p, const FluxMap& f
     // past the capacity there is no solution, so a step from further along
     // that lands beyond it is not tried again. (Each halving towards the
     // capacity used to start from the full step and fail ~20 times; most of
-    // a ray's cost.)
+    // a ray's cost.) But a corrector also fails from a prediction too long
+    // for the curvature, short of the capacity (on the 12-pole stator a
+    // 4.7 N step towards 48° did, and the trace took that magnitude for the
+    // capacity): a prediction at most half as long as the last one that
+    // failed is tried beyond it too.
     double failed_at = std::numeric_limits<double>::infinity();
+    double failed_ds = 0;  // the step of that last failure
     while (at < force_limit - 1e-12 * force_limit) {
         double ds = std::min(step, force_limit - at);
         if (next_stop < stops.size() && stops[next_stop] > at + land) ds = std::min(ds, stops[next_stop] - at);
@@ -159,10 +164,12 @@ FluxLimitedRay trace_flux_limited(const PowerOptimalProblem& p, const FluxMap& f
         // Shorter steps near the end of the branch, down to a relative 1e-9.
         bool ok = false;
         for (bool first = true;; first = false) {
-            if (at + ds < failed_at) {
+            const bool beyond = !(at + ds < failed_at);
+            if (!beyond || ds <= 0.5 * failed_ds) {
                 ok = advance(ds, next, first);
                 if (ok) break;
-                failed_at = at + ds;
+                if (!beyond) failed_at = at + ds;
+                failed_ds = ds;
             }
             if (ds <= 1e-9 * force_limit) break;
             ds *= 0.5;
@@ -200,6 +207,7 @@ FluxLimitedRay trace_flux_limited(const PowerOptimalProblem& p, const FluxMap& f
             z = extended;
             if (!constrained_newton(p, flux, active, at * direction, z)) break;
             failed_at = std::numeric_limits<double>::infinity();
+            failed_ds = 0;
             continue;
         }
         at += ds;
@@ -217,6 +225,7 @@ FluxLimitedRay trace_flux_limited(const PowerOptimalProblem& p, const FluxMap& f
                 reduced << z.head(s + k + static_cast<Eigen::Index>(c)), z.tail(z.size() - s - k - static_cast<Eigen::Index>(c) - 1);
                 z = reduced;
                 failed_at = std::numeric_limits<double>::infinity();
+                failed_ds = 0;
                 break;
             }
         }
