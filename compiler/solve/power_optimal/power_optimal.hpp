@@ -136,10 +136,14 @@ namespace ambc::solve {
 // (every pole and iron segment of the flux map) as inequality constraints.
 // Along a ray the continuation runs as before until a row reaches B_sat, then
 // goes on with that row held at ±B_sat (an equality with its own multiplier),
-// releasing it if its multiplier changes sign, until the constrained KKT
-// matrix turns singular: the largest force this direction reaches within
-// B_sat on this branch. Predictor (the KKT sensitivity) and Newton corrector
-// in small steps, so every point is a KKT point of the constrained problem.
+// releasing it where its multiplier changes sign (both events placed inside
+// the step), until the constrained KKT matrix turns singular with the force
+// and held-row gradients dependent: the largest force this direction reaches
+// within B_sat. Where the branch of minima ends short of that (a released row
+// would cross B_sat at once, or a fold with independent gradients), the trace
+// lands on another branch by the direct minimisation and goes on there: the
+// map then jumps. Predictor (the KKT sensitivity) and Newton corrector in
+// small steps, so every point is a KKT point of the constrained problem.
 struct FluxLimit {
     Eigen::Index row = 0;  // into FluxMap::per_current
     double sign = 1;       // held at sign·B_sat
