@@ -15,4 +15,10 @@ inline const Compilation& radial8_power_compilation() {
     return c;
 }
 
+// The 12-pole stator of two pole sizes (specs/radial12_alt_power.yaml).
+inline const Compilation& radial12_alt_power_compilation() {
+    static const Compilation c = compile_spec_file(std::string(AMBC_SOURCE_DIR) + "/specs/radial12_alt_power.yaml");
+    return c;
+}
+
 }  // namespace ambc::test_examples
