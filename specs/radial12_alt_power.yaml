@@ -3,9 +3,14 @@
 # counts), with the NSNS bias at a quarter of saturation. It checks the
 # continuation, the fold and saturation searches on poles of two sizes and
 # turns, against the direct minimisation and the round trips like the paper's
-# radial8_power. No flux-limited table: its trace does not yet land on every
-# node of this stator (towards 48 deg a stop that coincides with a row's
-# release is lost), a known gap.
+# radial8_power. No flux-limited table, a known gap: its trace lands on every
+# node, but the flux-limited map of this stator jumps. Towards 48 deg the
+# minimum with pole 3 and back iron 3-4 at B_sat ends near 573 N (released,
+# the back iron would cross B_sat; held, its multiplier turns negative), and
+# towards 11.6 deg the one with pole 1 ends at 571 N as back iron 12-1
+# reaches B_sat; the currents jump by ~18% to another minimum there. A table
+# interpolating in |f| across the jump misses the force by 2.2% of the
+# capacity (the check allows 0.1%): it would need a magnitude split there.
 name: radial12_alt_power
 title: 12-pole radial bearing of two pole sizes, power-optimal inverse with NSNS bias (not from a paper)
 parameters:
