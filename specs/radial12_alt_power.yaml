@@ -9,8 +9,8 @@
 # the back iron would cross B_sat; held, its multiplier turns negative), and
 # towards 11.6 deg the one with pole 1 ends at 571 N as back iron 12-1
 # reaches B_sat; the currents jump by ~18% to another minimum there. A table
-# interpolating in |f| across the jump misses the force by 2.2% of the
-# capacity (the check allows 0.1%): it would need a magnitude split there.
+# interpolating in |f| cannot follow a jump (it would need a magnitude split
+# there); asked for, the compiler says so (tests/bad_power/flux_limited_jump.yaml).
 name: radial12_alt_power
 title: 12-pole radial bearing of two pole sizes, power-optimal inverse with NSNS bias (not from a paper)
 parameters:

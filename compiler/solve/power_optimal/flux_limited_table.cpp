@@ -110,6 +110,22 @@ FluxLimitedTable build_flux_limited_table(const PowerOptimalProblem& p, const Fl
         for (int m = 1; m + 1 < magnitudes; ++m)
             stops.push_back(first * flux_limited_rho(static_cast<double>(m) / (magnitudes - 1)));
         const FluxLimitedRay ray = trace(u, stops);
+        // A landing that moves the currents by 1% or more is a jump (radial12_alt's
+        // towards 48 deg: 18%); a smaller one (rows added and released within
+        // a few newtons of each other: 1e-13 there) is left to the table check.
+        const auto jump = std::find_if(ray.branch_jumps.begin(), ray.branch_jumps.end(),
+                                       [](const FluxLimitedRay::BranchJump& j) { return j.relative_change >= 1e-2; });
+        if (jump != ray.branch_jumps.end()) {
+            // Said now: refining the angles cannot mend a jump in |f|, and
+            // the table check would end in a force error, not its cause.
+            out.failure = fmt::format(
+                "towards {} the flux-limited currents jump by {:.3g}% at |f| = {:.6g}: the minimum-power currents "
+                "within B_sat end there as a branch of minima (a row released would leave B_sat at once) and go on "
+                "on another, which a table interpolating in |f| cannot follow; this stator's flux-limited inverse "
+                "cannot be tabulated yet (leave 'flux_limited' off)",
+                direction_text(p, u, 6), 100 * jump->relative_change, jump->magnitude);
+            return;
+        }
         if (ray.stop_points.size() != stops.size() || std::abs(ray.capacity - first) > 1e-6 * first) {
             out.failure = "the flux-limited map does not land on its table nodes towards " + direction_text(p, u, 6);
             return;

@@ -215,6 +215,7 @@ FluxLimitedRay trace_flux_limited(const PowerOptimalProblem& p, const FluxMap& f
             z = std::move(previous);
             return false;
         }
+        out.branch_jumps.push_back({at, (z.head(s) - previous.head(s)).norm() / previous.head(s).norm()});
         return true;
     };
     // The smallest magnitude a corrector has failed at on this active set:

@@ -169,6 +169,14 @@ struct FluxLimitedRay {
     // each Newton-corrected once more on its own active set; and the last point.
     std::vector<FluxLimitedPoint> stop_points;
     FluxLimitedPoint end;
+    // Where a branch of minima ended inside the feasible set and the trace
+    // landed on another: the currents jump there (by relative_change of
+    // their norm), which no table in |f| can follow.
+    struct BranchJump {
+        double magnitude = 0;
+        double relative_change = 0;
+    };
+    std::vector<BranchJump> branch_jumps;
 };
 // `stops` (ascending) are magnitudes the continuation lands on exactly.
 FluxLimitedRay trace_flux_limited(const PowerOptimalProblem& problem, const FluxMap& flux,
