@@ -12,7 +12,8 @@
 // Each vector of Sets entries is stored in Lanes >= Sets slots, the rest 0
 // (padded_lane_count: the emitted tables use it), so that a look-up is whole
 // SIMD vectors with no scalar tail: with 7 currents, 8 lanes are 4 SSE2,
-// 2 AVX2 or 1 AVX-512 operation per product where 7 took 3 + 1 or 1 + 1.
+// 2 AVX2 or 1 AVX-512 operation per product, where 7 took 3 SSE2 and a
+// scalar one, or 1 AVX2, 1 SSE2 and a scalar one.
 //
 // These kernels exist once: the compiler builds and checks its tables with
 // them (solve/power_optimal/power_optimal_inverse.cpp, solve/power_optimal/flux_limited_table.cpp), so a
