@@ -37,25 +37,26 @@ add_custom_command(OUTPUT ${AMBC_BENCH_GENERATED}/radial8_power/radial8_power.hp
   DEPENDS ambc ${PROJECT_SOURCE_DIR}/specs/radial8_power.yaml)
 add_custom_target(bench_power_optimal_headers
   DEPENDS ${AMBC_BENCH_GENERATED}/radial8_power/radial8_power_power_optimal.hpp)
-add_executable(bench_power_optimal bench_power_optimal.cpp)
-add_dependencies(bench_power_optimal bench_power_optimal_headers)
-target_include_directories(bench_power_optimal PRIVATE ${AMBC_BENCH_GENERATED})
-target_compile_definitions(bench_power_optimal PRIVATE AMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(bench_power_optimal PRIVATE ambc_compiler ambc::runtime benchmark::benchmark_main)
-
-# The same header and benchmarks built for this machine's instruction set, as
-# a firmware build targets its processor: on x86-64 the baseline above is
-# SSE2 without FMA, two-operand instructions that need a copy or a load per
-# product; read both builds' figures (each with its own ratios), never mix.
+# bench_power_optimal_native: the same header and benchmarks built for this
+# machine's instruction set, as a firmware build targets its processor: on
+# x86-64 the baseline is SSE2 without FMA, two-operand instructions that need
+# a copy or a load per product; read both builds' figures (each with its own
+# ratios), never mix.
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-march=native AMBC_HAS_MARCH_NATIVE)
+set(power_optimal_benches bench_power_optimal)
 if(AMBC_HAS_MARCH_NATIVE)
-  add_executable(bench_power_optimal_native bench_power_optimal.cpp)
-  add_dependencies(bench_power_optimal_native bench_power_optimal_headers)
-  target_include_directories(bench_power_optimal_native PRIVATE ${AMBC_BENCH_GENERATED})
-  target_compile_definitions(bench_power_optimal_native PRIVATE AMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  list(APPEND power_optimal_benches bench_power_optimal_native)
+endif()
+foreach(bench ${power_optimal_benches})
+  add_executable(${bench} bench_power_optimal.cpp)
+  add_dependencies(${bench} bench_power_optimal_headers)
+  target_include_directories(${bench} PRIVATE ${AMBC_BENCH_GENERATED})
+  target_compile_definitions(${bench} PRIVATE AMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${bench} PRIVATE ambc_compiler ambc::runtime benchmark::benchmark_main)
+endforeach()
+if(AMBC_HAS_MARCH_NATIVE)
   target_compile_options(bench_power_optimal_native PRIVATE -march=native)
-  target_link_libraries(bench_power_optimal_native PRIVATE ambc_compiler ambc::runtime benchmark::benchmark_main)
 endif()
 
 # The load capacity's search against the one it replaced, SLSQP against Ipopt.

@@ -78,8 +78,8 @@ std::vector<double> over_all_coils(const std::vector<double>& values, const mode
     return out;
 }
 
-// The two tables' context under `prefix`: current_/coil_ lanes, value
-// counts and values, padded (padded_lanes).
+// The two tables' context under `prefix`: value counts and values, padded
+// (padded_lanes; the lane counts, one pair for every table, are set once).
 void table_context(TemplateContext& context, const std::string& prefix, const std::vector<double>& set_values,
                    Eigen::Index sets, const model::MagneticModel& model, const solve::PowerOptimalSolution& solution) {
     const auto hat = independent_values(set_values, sets, solution.independent_from_set);
@@ -88,8 +88,6 @@ void table_context(TemplateContext& context, const std::string& prefix, const st
     const std::size_t currents = model.current_count, coils = model.actuator.coils.sets.size();
     const auto current_values = padded_lanes(hat.values, currents);
     const auto coil_values = padded_lanes(over_all_coils(set_values, model), coils);
-    context.set(prefix + "current_lanes", std::to_string(ambc::padded_lane_count(currents)));
-    context.set(prefix + "coil_lanes", std::to_string(ambc::padded_lane_count(coils)));
     context.set(prefix + "current_value_count", std::to_string(current_values.size()));
     context.set(prefix + "coil_value_count", std::to_string(coil_values.size()));
     context.set(prefix + "current_table", braced_table(current_values, ambc::padded_lane_count(currents)));
@@ -212,6 +210,8 @@ GeneratedFile emit_power_optimal_header(const model::MagneticModel& model, const
     context.set("step", scalar_literal(h));
     const std::vector<double> bias = over_all_coils(std::vector<double>(p.bias.data(), p.bias.data() + p.bias.size()), model);
     context.set("bias", braced_row(Eigen::Map<const Eigen::VectorXd>(bias.data(), static_cast<Eigen::Index>(bias.size()))));
+    context.set("current_lanes", std::to_string(ambc::padded_lane_count(model.current_count)));
+    context.set("coil_lanes", std::to_string(ambc::padded_lane_count(a.coils.sets.size())));
     table_context(context, "", t.values, t.set_count, model, solution);
     flux_limited_context(context, model, solution, unit);
     return {a.name + "/" + a.name + "_power_optimal.hpp", render_template("power_optimal.hpp.mustache", context)};

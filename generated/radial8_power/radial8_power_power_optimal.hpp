@@ -2025,9 +2025,6 @@ namespace flux_limited {
 
 inline constexpr std::size_t node_count = 120;
 inline constexpr std::size_t magnitude_count = 24;
-// Vector slots, as for the power-optimal tables.
-inline constexpr std::size_t current_lanes = 8;
-inline constexpr std::size_t coil_lanes = 8;
 inline constexpr std::size_t segment_count = 40;
 
 // The capacity towards every angle node [N].

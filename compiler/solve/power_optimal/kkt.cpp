@@ -224,7 +224,7 @@ VectorXd second_sensitivity_rhs(const PowerOptimalProblem& p, const VectorXd& za
     const Eigen::Index s = p.set_count(), k = p.dof_count();
     VectorXd coupling = VectorXd::Zero(s + k);
     // The table build runs this at every node; the two products, once each
-    // and into vectors made once, were five heap temporaries a dof.
+    // and into vectors made once, were three heap temporaries a dof.
     VectorXd y_za(s), y_zb(s);
     for (Eigen::Index d = 0; d < k; ++d) {
         const auto& y = p.Y[static_cast<std::size_t>(d)];
