@@ -90,12 +90,32 @@ BENCHMARK(BM_BuildFluxLimitedTable)->Unit(benchmark::kMillisecond)->Iterations(2
 // template at 776a838): 16 products of the Hermite weights, each added into
 // out[] in turn (a chain of 16 additions per output), the flux-limited
 // look-up's 16 Lagrange products likewise, and the base header's dense K_coils
-// products for the currents the table does not hold.
+// products for the currents the table does not hold; the Hermite weights and
+// the Lagrange stencil as that file had them (in power form, since factored).
 namespace previous {
 
 using ambc::detail::cell_index;
 using ambc::detail::diamond_angle;
-using ambc::detail::hermite_weights;
+
+template <typename T>
+constexpr ambc::detail::HermiteWeights<T> hermite_weights(T t) noexcept {
+    const T t2 = t * t;
+    const T t3 = t2 * t;
+    return {T(2) * t3 - T(3) * t2 + T(1), t3 - T(2) * t2 + t, T(3) * t2 - T(2) * t3, t3 - t2};
+}
+
+template <typename T>
+constexpr ambc::detail::LagrangeStencil<T> lagrange_stencil(T u, std::size_t cells) noexcept {
+    if (!(u > T(0))) u = T(0);
+    if (u > T(cells)) u = T(cells);
+    std::size_t c = cell_index(u);
+    if (c > cells - 1) c = cells - 1;
+    std::size_t first = c > 0 ? c - 1 : 0;
+    if (first > cells - 3) first = cells - 3;
+    const T a = u - static_cast<T>(first), b = a - T(1), d = a - T(2), e = a - T(3);
+    constexpr T sixth = T(1) / T(6), half = T(1) / T(2);
+    return {first, {-b * d * e * sixth, a * d * e * half, -a * b * e * half, a * b * d * sixth}};
+}
 
 template <typename T, std::size_t Sets>
 void accumulate(T* out, const T* entry, T weight) {
@@ -165,7 +185,7 @@ std::array<T, Sets> capacity_polar(const std::array<T, Nodes * Magnitudes * Sets
     if (bucket > B - 1) bucket = B - 1;
     std::size_t g = segments.bucket[bucket];
     while (g + 1 < G && d >= segments.start[g + 1]) ++g;
-    const auto a = ambc::detail::lagrange_stencil((d - segments.start[g]) * segments.cells_per_unit[g], segments.cells[g]);
+    const auto a = previous::lagrange_stencil((d - segments.start[g]) * segments.cells_per_unit[g], segments.cells[g]);
     std::size_t node[4];
     T c = T(0);
     for (std::size_t q = 0; q < 4; ++q) {
@@ -175,7 +195,7 @@ std::array<T, Sets> capacity_polar(const std::array<T, Nodes * Magnitudes * Sets
     }
     T ratio = std::sqrt(f1 * f1 + f2 * f2) / c;  // the stencil as it was: C interpolated, then divided by
     if (!(ratio < T(1))) ratio = T(1);
-    const auto m = ambc::detail::lagrange_stencil((T(1) - std::sqrt(T(1) - ratio)) * T(Magnitudes - 1), Magnitudes - 1);
+    const auto m = previous::lagrange_stencil((T(1) - std::sqrt(T(1) - ratio)) * T(Magnitudes - 1), Magnitudes - 1);
     std::array<T, Sets> out{};
     for (std::size_t q = 0; q < 4; ++q)
         for (std::size_t r = 0; r < 4; ++r)

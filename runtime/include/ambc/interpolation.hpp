@@ -27,6 +27,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <type_traits>
 
 namespace ambc {
@@ -47,11 +48,17 @@ struct HermiteWeights {
     T value0, slope0, value1, slope1;
 };
 
+// Factored, each weight is two dependent operations after t², where the
+// power form (2t³ − 3t² + 1, …) was five: the weights are on the look-up's
+// critical path (fraction, weights, products), and with 8 currents in one
+// AVX-512 vector that path is the look-up's time (radial8_power's
+// currents_optimal at -march=native: 20.4 → 17.7 ns with copy_first_lanes
+// below; at the x86-64 baseline 27.8 → 27.7, where the time is the loads).
 template <typename T>
 constexpr HermiteWeights<T> hermite_weights(T t) noexcept {
-    const T t2 = t * t;
-    const T t3 = t2 * t;
-    return {T(2) * t3 - T(3) * t2 + T(1), t3 - T(2) * t2 + t, T(3) * t2 - T(2) * t3, t3 - t2};
+    const T t2 = t * t, rest = T(1) - t;
+    const T value1 = t2 * (T(3) - T(2) * t);
+    return {T(1) - value1, t * (rest * rest), value1, t2 * (t - T(1))};
 }
 
 // The diamond angle of (x, y): quadrant number plus the far axis's share of
@@ -147,6 +154,19 @@ constexpr std::array<T, Sets> first_lanes(const std::array<T, Lanes>& all) noexc
     return out;
 }
 
+// first_lanes where constant evaluation is not needed: GCC copies the loop
+// above's 7 of 8 lanes by a 32-byte load at byte 24 of the 64-byte vector
+// just stored, which the store cannot forward (a stall on every call,
+// ~1 ns of radial8_power's 7-current look-ups at -march=native); it copies
+// memcpy's bytes in loads that start where the store's halves do.
+template <typename T, std::size_t Sets, std::size_t Lanes>
+inline std::array<T, Sets> copy_first_lanes(const std::array<T, Lanes>& all) noexcept {
+    static_assert(std::is_trivially_copyable_v<T> && Sets <= Lanes, "lanes are plain scalars");
+    std::array<T, Sets> out;
+    std::memcpy(out.data(), all.data(), Sets * sizeof(T));
+    return out;
+}
+
 }  // namespace detail
 
 // x outside [x_min, x_min + (Nodes−1)·h] is clamped to the nearest end.
@@ -174,7 +194,7 @@ inline std::array<T, Sets> hermite_polar(const std::array<T, Angles * Magnitudes
     std::array<T, Lanes> out{};
     detail::hermite_polar(table.data(), detail::Fixed<Lanes>{}, detail::Fixed<Angles>{}, detail::Fixed<Magnitudes>{},
                           step, f1, f2, out.data());
-    return detail::first_lanes<T, Sets>(out);
+    return detail::copy_first_lanes<T, Sets>(out);
 }
 
 namespace detail {
@@ -199,7 +219,10 @@ constexpr LagrangeStencil<T> lagrange_stencil(T u, std::size_t cells) noexcept {
     if (first > cells - 3) first = cells - 3;
     const T a = u - static_cast<T>(first), b = a - T(1), d = a - T(2), e = a - T(3);
     constexpr T sixth = T(1) / T(6), half = T(1) / T(2);
-    return {first, {-b * d * e * sixth, a * d * e * half, -a * b * e * half, a * b * d * sixth}};
+    // Two dependent products per weight, not three: the weights are on the
+    // flux-limited look-up's critical path twice (angle, then magnitude).
+    const T ab = a * b, de = d * e;
+    return {first, {(b * -sixth) * de, (a * half) * de, ab * (e * -half), ab * (d * sixth)}};
 }
 
 // The magnitude stencil of a flux-limited row: t of |f| = C·ρ(t),
@@ -336,7 +359,7 @@ inline std::array<T, Sets> capacity_polar(const std::array<T, Nodes * Magnitudes
                                        detail::Fixed<Magnitudes>{}, inverse_capacity.data(), view, detail::Fixed<Segments>{},
                                        detail::Fixed<Buckets>{}, f1, f2, out.data());
     if (capacity_out) *capacity_out = c;
-    return detail::first_lanes<T, Sets>(out);
+    return detail::copy_first_lanes<T, Sets>(out);
 }
 
 // Flux-limited look-up, one dof: node 0 is the ray f > 0, node 1 the ray
@@ -350,7 +373,7 @@ inline std::array<T, Sets> capacity_line(const std::array<T, 2 * Magnitudes * La
     const T c = detail::capacity_line(table.data(), detail::Fixed<Lanes>{}, detail::Fixed<Magnitudes>{},
                                       inverse_capacity.data(), f, out.data());
     if (capacity_out) *capacity_out = c;
-    return detail::first_lanes<T, Sets>(out);
+    return detail::copy_first_lanes<T, Sets>(out);
 }
 
 // y = Σ_c x[c]·columns[c]: a matrix product from the matrix's columns, each
