@@ -11,6 +11,7 @@
 
 #include "horseshoe1dof_power/horseshoe1dof_power_power_optimal.hpp"
 #include "radial8_fail8_power/radial8_fail8_power_power_optimal.hpp"
+#include "radial8_horseshoes_power/radial8_horseshoes_power_power_optimal.hpp"
 #include "radial12_alt_power/radial12_alt_power_power_optimal.hpp"
 #include "radial8_power/radial8_power_power_optimal.hpp"
 
@@ -278,4 +279,76 @@ TEST(PowerOptimalRoundTrip, PaddingLanesAreZeroAndChangeNoBit) {
             unpadded, step, f[0], f[1]);
         for (std::size_t c = 0; c < r8::current_count; ++c) ASSERT_EQ(padded[c], plain[c]);
     }
+}
+
+TEST(PowerOptimalRoundTrip, SeriesHorseshoesMakeTheForceAtLeastCopperLoss) {
+    // radial8_horseshoes_power: four coils of two poles in reverse series.
+    // Each table's currents, through the base header's force(), make the
+    // force asked for (0.1% of the table's reach); every coil's two poles
+    // carry +I and −I; and the power-optimal currents meet the optimality
+    // condition of eq 14 by the header's own Jacobian: the cost's gradient
+    // c − c_o lies in the span of the force's gradients (K_coils = I here,
+    // so î are the coil currents), within the table's interpolation error.
+    namespace rh = ambc::radial8_horseshoes_power;
+    namespace po = rh::power_optimal;
+    namespace fl = po::flux_limited;
+    static_assert(rh::coil_count == 4 && rh::current_count == 4 && rh::pole_count == 8);
+    const double fmax = po::force_max<double>;
+    double worst = 0, worst_stationarity = 0, worst_series = 0;
+    for (const auto& f : spread_forces<rh::Position<double>>(fmax)) {
+        const auto coils = po::coil_currents_optimal(f);
+        const auto hat = rh::independent_currents(coils);
+        const auto made = rh::force(hat, rh::nominal_position<double>);
+        worst = std::max(worst, std::hypot(made[0] - f[0], made[1] - f[1]) / fmax);
+        const auto poles = rh::pole_currents_of_coils(coils);
+        for (std::size_t k = 0; k < rh::coil_count; ++k)
+            worst_series = std::max(worst_series, std::abs(poles[2 * k] + poles[2 * k + 1]));
+        if (std::hypot(f[0], f[1]) < 0.2 * fmax) continue;
+        // Least squares λ for g = J'λ (2 × 2 normal equations), then the residual's share of |g|.
+        const auto J = rh::force_current_jacobian(hat, rh::nominal_position<double>);
+        std::array<double, 4> g{};
+        for (std::size_t c = 0; c < 4; ++c) g[c] = coils[c] - po::bias<double>[c];
+        double a00 = 0, a01 = 0, a11 = 0, b0 = 0, b1 = 0, gg = 0;
+        for (std::size_t c = 0; c < 4; ++c) {
+            a00 += J[0][c] * J[0][c];
+            a01 += J[0][c] * J[1][c];
+            a11 += J[1][c] * J[1][c];
+            b0 += J[0][c] * g[c];
+            b1 += J[1][c] * g[c];
+            gg += g[c] * g[c];
+        }
+        const double det = a00 * a11 - a01 * a01;
+        const double l0 = (a11 * b0 - a01 * b1) / det, l1 = (a00 * b1 - a01 * b0) / det;
+        double rr = 0;
+        for (std::size_t c = 0; c < 4; ++c) {
+            const double r = g[c] - J[0][c] * l0 - J[1][c] * l1;
+            rr += r * r;
+        }
+        worst_stationarity = std::max(worst_stationarity, std::sqrt(rr / gg));
+    }
+    EXPECT_LT(worst, 1e-3);
+    EXPECT_EQ(worst_series, 0.0);
+    EXPECT_LT(worst_stationarity, 1e-3);
+    // Zero force: the bias, {c, c, c, c} (NSNS over the poles, each coil's
+    // series sign included).
+    const auto at_zero = po::coil_currents_optimal<double>({{0.0, 0.0}});
+    for (std::size_t c = 0; c < rh::coil_count; ++c) EXPECT_NEAR(at_zero[c], po::bias<double>[c], 1e-12);
+    // The flux-limited table out to each direction's capacity, not a node direction.
+    double largest = 0;
+    for (double c : fl::capacity_at_node<double>) largest = std::max(largest, c);
+    double worst_flux_limited = 0;
+    for (int a = 0; a < 360; ++a) {
+        const double theta = (a + 0.37) * 3.14159265358979323846 / 180;
+        const rh::Position<double> u{{std::cos(theta), std::sin(theta)}};
+        const double capacity = fl::capacity_toward(u);
+        for (int m = 0; m <= 40; ++m) {
+            const rh::Position<double> f{{capacity * m / 40.0 * u[0], capacity * m / 40.0 * u[1]}};
+            const auto made = rh::force(fl::currents(f), rh::nominal_position<double>);
+            worst_flux_limited = std::max(worst_flux_limited, std::hypot(made[0] - f[0], made[1] - f[1]) / largest);
+        }
+    }
+    EXPECT_LT(worst_flux_limited, 1e-3);
+    EXPECT_GT(largest, 1.5 * fmax);  // past the power-optimal table's reach
+    // One array for both look-ups: the coil table is the î table.
+    EXPECT_EQ(static_cast<const void*>(&po::coil_table<double>), static_cast<const void*>(&po::current_table<double>));
 }
