@@ -303,6 +303,49 @@ void BM_CurrentsOptimalFloatPrevious(benchmark::State& state) {
 }
 BENCHMARK(BM_CurrentsOptimalFloatPrevious);
 
+// The yardstick of "a look-up that costs what its arithmetic costs":
+// currents_optimal's products alone, 16 node vectors of current_lanes times
+// their Hermite weights and summed per lane as ambc/interpolation.hpp sums
+// them (20 products and 19 sums a lane), at the cells of the same forces,
+// with the cells and weights found before the timed loop (none of the index
+// arithmetic: diamond angle, square root, clamps, weights). currents_optimal
+// over this is the price of finding the cell.
+void BM_CurrentsOptimalProductsAlone(benchmark::State& state) {
+    constexpr std::size_t A = po::angle_count, M = po::magnitude_count, S = po::current_lanes;
+    struct Cell {
+        const double* p;
+        const double* q;
+        std::array<double, 4> angle, magnitude;
+    };
+    const auto forces = sample_forces();
+    std::vector<Cell> cells;
+    for (const auto& f : forces) {
+        const double u = ambc::detail::diamond_angle(f[1], f[0]) * double(A / 4);
+        const std::size_t a = std::min<std::size_t>(static_cast<std::size_t>(u), A - 1), a1 = a + 1 == A ? 0 : a + 1;
+        const double v = std::hypot(f[0], f[1]) / (po::force_max<double> / double(M - 1));
+        const std::size_t m = std::min<std::size_t>(static_cast<std::size_t>(v), M - 2);
+        const auto wt = ambc::detail::hermite_weights(u - double(a)), wr = ambc::detail::hermite_weights(v - double(m));
+        cells.push_back({po::current_table<double>.data() + (a * M + m) * 4 * S, po::current_table<double>.data() + (a1 * M + m) * 4 * S,
+                         {wt.value0, wt.slope0, wt.value1, wt.slope1}, {wr.value0, wr.slope0, wr.value1, wr.slope1}});
+    }
+    std::size_t k = 0;
+    for (auto _ : state) {
+        const Cell& cell = cells[k++ & (sample_count - 1)];
+        const double *p = cell.p, *q = cell.q;
+        const auto &wt = cell.angle, &wr = cell.magnitude;
+        std::array<double, S> out;
+        for (std::size_t c = 0; c < S; ++c) {
+            const double value0 = (wt[0] * p[c] + wt[1] * p[2 * S + c]) + (wt[2] * q[c] + wt[3] * q[2 * S + c]);
+            const double slope0 = (wt[0] * p[S + c] + wt[1] * p[3 * S + c]) + (wt[2] * q[S + c] + wt[3] * q[3 * S + c]);
+            const double value1 = (wt[0] * p[4 * S + c] + wt[1] * p[6 * S + c]) + (wt[2] * q[4 * S + c] + wt[3] * q[6 * S + c]);
+            const double slope1 = (wt[0] * p[5 * S + c] + wt[1] * p[7 * S + c]) + (wt[2] * q[5 * S + c] + wt[3] * q[7 * S + c]);
+            out[c] = (wr[0] * value0 + wr[1] * slope0) + (wr[2] * value1 + wr[3] * slope1);
+        }
+        benchmark::DoNotOptimize(ambc::detail::copy_first_lanes<double, r8::current_count>(out));
+    }
+}
+BENCHMARK(BM_CurrentsOptimalProductsAlone);
+
 // Baseline: the base header's straight-line force() at the nominal position.
 void BM_BaseForce(benchmark::State& state) {
     std::array<r8::Currents<double>, sample_count> currents{};
