@@ -190,6 +190,17 @@ target_link_libraries(ambc_firmware_tests PRIVATE ambc::runtime GTest::gtest_mai
 target_compile_options(ambc_firmware_tests PRIVATE ${AMBC_GENERATED_CODE_FLAGS})
 gtest_discover_tests(ambc_firmware_tests DISCOVERY_TIMEOUT 60)
 
+# The look-ups' cell split on a target that rounds in one instruction (x86-64
+# with SSE4.1 stands in for it) against the SSE2 baseline's, bit for bit.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-msse4.1 AMBC_HAS_SSE41_FLAG)
+if(AMBC_HAS_SSE41_FLAG AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|i.86")
+  add_executable(ambc_rounding_path_tests firmware/rounding_path_test.cpp)
+  target_link_libraries(ambc_rounding_path_tests PRIVATE ambc::runtime GTest::gtest_main)
+  target_compile_options(ambc_rounding_path_tests PRIVATE -msse4.1 ${AMBC_GENERATED_CODE_FLAGS})
+  gtest_discover_tests(ambc_rounding_path_tests DISCOVERY_TIMEOUT 60)
+endif()
+
 # Firmware carries the tables it calls: one look-up, one table in the object.
 add_library(one_table_footprint OBJECT firmware/one_table_footprint.cpp)
 add_dependencies(one_table_footprint roundtrip_headers)

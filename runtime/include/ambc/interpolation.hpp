@@ -65,7 +65,9 @@ constexpr HermiteWeights<T> hermite_weights(T t) noexcept {
 // |x| + |y|, in [0, 4); continuous and monotone in the angle, one division.
 // Written with selects, not nested branches, so that the time of a call does
 // not depend on the quadrant of the force (a control loop's worst case is
-// its budget).
+// its budget). A polar look-up scales it by its cells per quadrant after the
+// division, not the numerator before it: the numerator of a force near the
+// largest double would overflow.
 template <typename T>
 constexpr T diamond_angle(T y, T x) noexcept {
     const bool x_negative = x < T(0), y_negative = y < T(0);
@@ -83,6 +85,41 @@ constexpr T diamond_angle(T y, T x) noexcept {
 template <typename T>
 constexpr std::size_t cell_index(T v) noexcept {
     return static_cast<std::size_t>(static_cast<int>(v));
+}
+
+// Where the target rounds to a whole number in one instruction (SSE4.1,
+// AVX, ARMv8 and most others), a look-up takes a cell's fraction as
+// v − trunc(v) and clamps in floating point while the index converts beside
+// it; on x86-64 at its SSE2 baseline std::trunc is a library call, and the
+// fraction waits for the conversion to int and back instead. Both give the
+// same numbers (tests/firmware/rounding_path_test.cpp); the first is about
+// 3 ns of radial8_power's 18 ns currents_optimal at -march=native.
+#if (defined(__x86_64__) || defined(__i386__) || defined(_M_X64) || defined(_M_IX86)) && !defined(__SSE4_1__) && \
+    !defined(__AVX__)
+inline constexpr bool rounds_in_one_instruction = false;
+#else
+inline constexpr bool rounds_in_one_instruction = true;
+#endif
+
+// v in [0, last_cell + 1] (clamped by the caller) as its cell, at most
+// last_cell, and the fraction in that cell.
+template <typename T>
+struct CellSplit {
+    std::size_t index;
+    T fraction;
+};
+
+template <typename T>
+inline CellSplit<T> split_cell(T v, std::size_t last_cell) noexcept {
+    if constexpr (rounds_in_one_instruction) {
+        T whole = std::trunc(v);
+        if (whole > static_cast<T>(last_cell)) whole = static_cast<T>(last_cell);
+        return {cell_index(whole), v - whole};
+    } else {
+        std::size_t c = cell_index(v);
+        if (c > last_cell) c = last_cell;
+        return {c, v - static_cast<T>(c)};
+    }
 }
 
 // The line layout's look-up into out[0 .. lanes) (the table's vector
@@ -112,18 +149,17 @@ inline void hermite_polar(const T* table, Lanes lanes, Angles angles, Magnitudes
     const T cells_per_quadrant = T(A / 4);
     T u = detail::diamond_angle(f2, f1) * cells_per_quadrant;
     if (!(u > T(0))) u = T(0);
-    std::size_t a = detail::cell_index(u);
-    if (a > A - 1) a = A - 1;
-    const std::size_t a1 = a + 1 == A ? 0 : a + 1;
+    const auto angle = detail::split_cell(u, A - 1);
+    const std::size_t a = angle.index, a1 = a + 1 == A ? 0 : a + 1;
 
     T v = std::sqrt(f1 * f1 + f2 * f2) * (T(1) / step);
     if (!(v > T(0))) v = T(0);
     if (v > T(M - 1)) v = T(M - 1);
-    std::size_t m = detail::cell_index(v);
-    if (m > M - 2) m = M - 2;
+    const auto magnitude = detail::split_cell(v, M - 2);
+    const std::size_t m = magnitude.index;
 
-    const auto wr = detail::hermite_weights(v - static_cast<T>(m));
-    const auto wt = detail::hermite_weights(u - static_cast<T>(a));
+    const auto wr = detail::hermite_weights(magnitude.fraction);
+    const auto wt = detail::hermite_weights(angle.fraction);
     // The bicubic as two cubics: along the angle at both magnitude nodes (the
     // value and its d/ds), then along the magnitude. Each output is its own
     // short sum (no chain of 16 additions through out[]), the angle nodes'
@@ -210,14 +246,26 @@ struct LagrangeStencil {
 };
 
 template <typename T>
-constexpr LagrangeStencil<T> lagrange_stencil(T u, std::size_t cells) noexcept {
+inline LagrangeStencil<T> lagrange_stencil(T u, std::size_t cells) noexcept {
     if (!(u > T(0))) u = T(0);  // also catches NaN
     if (u > T(cells)) u = T(cells);
-    std::size_t c = cell_index(u);
-    if (c > cells - 1) c = cells - 1;
-    std::size_t first = c > 0 ? c - 1 : 0;
-    if (first > cells - 3) first = cells - 3;
-    const T a = u - static_cast<T>(first), b = a - T(1), d = a - T(2), e = a - T(3);
+    std::size_t first;
+    T a;  // u − first
+    if constexpr (rounds_in_one_instruction) {
+        T whole = std::trunc(u);
+        if (whole > static_cast<T>(cells - 1)) whole = static_cast<T>(cells - 1);
+        T first_node = whole > T(0) ? whole - T(1) : T(0);
+        if (first_node > static_cast<T>(cells - 3)) first_node = static_cast<T>(cells - 3);
+        first = cell_index(first_node);
+        a = u - first_node;
+    } else {
+        std::size_t c = cell_index(u);
+        if (c > cells - 1) c = cells - 1;
+        first = c > 0 ? c - 1 : 0;
+        if (first > cells - 3) first = cells - 3;
+        a = u - static_cast<T>(first);
+    }
+    const T b = a - T(1), d = a - T(2), e = a - T(3);
     constexpr T sixth = T(1) / T(6), half = T(1) / T(2);
     // Two dependent products per weight, not three: the weights are on the
     // flux-limited look-up's critical path twice (angle, then magnitude).
