@@ -1,8 +1,8 @@
 // ambc/interpolation.hpp splits a table coordinate into its cell and the
 // fraction in it (split_cell, and the first node and offset of a Lagrange
-// stencil) by std::trunc where the target rounds in one instruction, and by
-// a conversion to int and back on x86-64 at its SSE2 baseline, where the
-// compiler and the other tests are built. This program is built with
+// stencil) by std::trunc where the target is known to round in one
+// instruction, and by a conversion to int and back elsewhere, as on x86-64
+// at its SSE2 baseline, where the compiler and the other tests are built. This program is built with
 // -msse4.1, so it runs the trunc path, and holds it to the baseline's
 // formulas bit for bit over every kind of coordinate a look-up passes it
 // (its own executable: in one with the other tests, the linker would keep

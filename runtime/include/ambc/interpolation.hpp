@@ -53,7 +53,7 @@ struct HermiteWeights {
 // critical path (fraction, weights, products), and with 8 currents in one
 // AVX-512 vector that path is the look-up's time (radial8_power's
 // currents_optimal at -march=native: 20.4 → 17.7 ns with copy_first_lanes
-// below; at the x86-64 baseline 27.8 → 27.7, where the time is the loads).
+// below; at the x86-64 baseline 27.8 → 27.7, no change).
 template <typename T>
 constexpr HermiteWeights<T> hermite_weights(T t) noexcept {
     const T t2 = t * t, rest = T(1) - t;
@@ -87,18 +87,20 @@ constexpr std::size_t cell_index(T v) noexcept {
     return static_cast<std::size_t>(static_cast<int>(v));
 }
 
-// Where the target rounds to a whole number in one instruction (SSE4.1,
-// AVX, ARMv8 and most others), a look-up takes a cell's fraction as
+// Where the target is known to round to a whole number in one instruction
+// (x86 with SSE4.1 or AVX, AArch64), a look-up takes a cell's fraction as
 // v − trunc(v) and clamps in floating point while the index converts beside
-// it; on x86-64 at its SSE2 baseline std::trunc is a library call, and the
-// fraction waits for the conversion to int and back instead. Both give the
-// same numbers (tests/firmware/rounding_path_test.cpp); the first is about
-// 3 ns of radial8_power's 18 ns currents_optimal at -march=native.
-#if (defined(__x86_64__) || defined(__i386__) || defined(_M_X64) || defined(_M_IX86)) && !defined(__SSE4_1__) && \
-    !defined(__AVX__)
-inline constexpr bool rounds_in_one_instruction = false;
-#else
+// it: about 3 ns of radial8_power's 18 ns currents_optimal at -march=native.
+// Elsewhere std::trunc may be a library call (x86-64 at its SSE2 baseline, a
+// Cortex-M without VRINT), and the fraction waits for the conversion to int
+// and back instead. Both give the same numbers
+// (tests/firmware/rounding_path_test.cpp).
+#if ((defined(__x86_64__) || defined(__i386__) || defined(_M_X64) || defined(_M_IX86)) && \
+     (defined(__SSE4_1__) || defined(__AVX__))) ||                                       \
+    defined(__aarch64__) || defined(_M_ARM64)
 inline constexpr bool rounds_in_one_instruction = true;
+#else
+inline constexpr bool rounds_in_one_instruction = false;
 #endif
 
 // v in [0, last_cell + 1] (clamped by the caller) as its cell, at most
