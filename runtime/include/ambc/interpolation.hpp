@@ -30,6 +30,17 @@
 #include <cstring>
 #include <type_traits>
 
+// A kernel's output never aliases its table: said so, Clang vectorises the
+// look-ups' loops over the currents, which it kept scalar without it
+// (radial8_power's currents_optimal at -O3, x86-64 baseline: 41.8 → 31.6 ns;
+// GCC, which checks the overlap at run time instead, 28.2).
+// GCC, Clang and MSVC spell it __restrict.
+#if defined(__GNUC__) || defined(__clang__) || defined(_MSC_VER)
+#define AMBC_RESTRICT __restrict
+#else
+#define AMBC_RESTRICT
+#endif
+
 namespace ambc {
 
 // The slots a table vector of `sets` entries takes: rounded up to even, so
@@ -127,7 +138,8 @@ inline CellSplit<T> split_cell(T v, std::size_t last_cell) noexcept {
 // The line layout's look-up into out[0 .. lanes) (the table's vector
 // stride, >= the set count: the padding lanes come out 0); nodes >= 2.
 template <typename T, typename Lanes, typename Nodes>
-constexpr void hermite_line(const T* table, Lanes lanes, Nodes nodes, T x_min, T step, T x, T* out) noexcept {
+constexpr void hermite_line(const T* AMBC_RESTRICT table, Lanes lanes, Nodes nodes, T x_min, T step, T x,
+                            T* AMBC_RESTRICT out) noexcept {
     const std::size_t last = static_cast<std::size_t>(nodes) - 1;
     T v = (x - x_min) * (T(1) / step);
     if (!(v > T(0))) v = T(0);  // also catches NaN
@@ -144,8 +156,8 @@ constexpr void hermite_line(const T* table, Lanes lanes, Nodes nodes, T x_min, T
 // The polar layout's look-up into out[0 .. lanes) (the vector stride, as
 // for the line); angles a multiple of 4, magnitudes >= 2.
 template <typename T, typename Lanes, typename Angles, typename Magnitudes>
-inline void hermite_polar(const T* table, Lanes lanes, Angles angles, Magnitudes magnitudes, T step, T f1, T f2,
-                          T* out) noexcept {
+inline void hermite_polar(const T* AMBC_RESTRICT table, Lanes lanes, Angles angles, Magnitudes magnitudes, T step, T f1,
+                          T f2, T* AMBC_RESTRICT out) noexcept {
     const std::size_t A = static_cast<std::size_t>(angles), M = static_cast<std::size_t>(magnitudes);
     const std::size_t S = static_cast<std::size_t>(lanes);
     const T cells_per_quadrant = T(A / 4);
@@ -315,9 +327,9 @@ constexpr void segment_buckets(const T* start, std::size_t segments, std::size_t
 // as the currents are; returns the capacity of the force's direction, 1
 // over that interpolant (the clamp's boundary exactly).
 template <typename T, typename Lanes, typename Nodes, typename Magnitudes, typename Segments, typename Buckets>
-inline T capacity_polar(const T* table, Lanes lanes, Nodes nodes, Magnitudes magnitudes, const T* inverse_capacity,
-                        const SegmentView<T>& segments, Segments segment_count, Buckets buckets, T f1, T f2,
-                        T* out) noexcept {
+inline T capacity_polar(const T* AMBC_RESTRICT table, Lanes lanes, Nodes nodes, Magnitudes magnitudes,
+                        const T* AMBC_RESTRICT inverse_capacity, const SegmentView<T>& segments, Segments segment_count,
+                        Buckets buckets, T f1, T f2, T* AMBC_RESTRICT out) noexcept {
     const std::size_t N = static_cast<std::size_t>(nodes), M = static_cast<std::size_t>(magnitudes);
     const std::size_t S = static_cast<std::size_t>(lanes), G = static_cast<std::size_t>(segment_count);
     const std::size_t B = static_cast<std::size_t>(buckets);
@@ -357,7 +369,8 @@ inline T capacity_polar(const T* table, Lanes lanes, Nodes nodes, Magnitudes mag
 // 1/C of each ray in inverse_capacity; returns the capacity of the force's
 // direction.
 template <typename T, typename Lanes, typename Magnitudes>
-inline T capacity_line(const T* table, Lanes lanes, Magnitudes magnitudes, const T* inverse_capacity, T f, T* out) noexcept {
+inline T capacity_line(const T* AMBC_RESTRICT table, Lanes lanes, Magnitudes magnitudes,
+                       const T* AMBC_RESTRICT inverse_capacity, T f, T* AMBC_RESTRICT out) noexcept {
     const std::size_t node = f < T(0) ? 1 : 0;
     const auto m = detail::capacity_stencil(f < T(0) ? -f : f, inverse_capacity[node], magnitudes);
     const std::size_t M = static_cast<std::size_t>(magnitudes), S = static_cast<std::size_t>(lanes);
