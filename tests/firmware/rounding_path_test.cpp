@@ -1,6 +1,6 @@
-// ambc/interpolation.hpp splits a table coordinate into its cell and the
-// fraction in it (split_cell, and the first node and offset of a Lagrange
-// stencil) by std::trunc where the target is known to round in one
+// ambc/interpolation.hpp finds a stencil's first node and a coordinate's
+// offset from it (stencil_start: a Hermite cell and its fraction, the first
+// node of a Lagrange stencil) by std::trunc where the target is known to round in one
 // instruction, and by a conversion to int and back elsewhere, as on x86-64
 // at its SSE2 baseline, where the compiler and the other tests are built. This program is built with
 // -msse4.1, so it runs the trunc path, and holds it to the baseline's
@@ -24,9 +24,9 @@ void expect_same_split(T v, std::size_t last_cell) {
     std::size_t index = ambc::detail::cell_index(v);
     if (index > last_cell) index = last_cell;
     const T fraction = v - static_cast<T>(index);
-    const auto split = ambc::detail::split_cell(v, last_cell);
+    const auto split = ambc::detail::stencil_start(v, 0, last_cell);
     EXPECT_EQ(split.index, index) << v;
-    EXPECT_EQ(std::memcmp(&split.fraction, &fraction, sizeof(T)), 0) << v << " in cells up to " << last_cell;
+    EXPECT_EQ(std::memcmp(&split.offset, &fraction, sizeof(T)), 0) << v << " in cells up to " << last_cell;
     // A Lagrange stencil over a row of last_cell + 1 cells (it needs three).
     const std::size_t cells = last_cell + 1;
     if (cells < 3) return;

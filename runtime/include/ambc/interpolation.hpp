@@ -99,10 +99,10 @@ constexpr std::size_t cell_index(T v) noexcept {
 }
 
 // Where the target is known to round to a whole number in one instruction
-// (x86 with SSE4.1 or AVX, AArch64), a look-up takes a cell's fraction as
-// v − trunc(v) and clamps in floating point while the index converts beside
-// it: about 3 ns of radial8_power's 18 ns currents_optimal at -march=native.
-// Elsewhere std::trunc may be a library call (x86-64 at its SSE2 baseline, a
+// (x86 with SSE4.1 or AVX, AArch64), a look-up finds its stencil's first
+// node as trunc(v), clamped in floating point, and v's offset from it while
+// the index converts beside it (stencil_start below): about 3 ns of
+// radial8_power's 18 ns currents_optimal at -march=native. Elsewhere std::trunc may be a library call (x86-64 at its SSE2 baseline, a
 // Cortex-M without VRINT), and the fraction waits for the conversion to int
 // and back instead. Both give the same numbers
 // (tests/firmware/rounding_path_test.cpp).
@@ -114,23 +114,28 @@ inline constexpr bool rounds_in_one_instruction = true;
 inline constexpr bool rounds_in_one_instruction = false;
 #endif
 
-// v in [0, last_cell + 1] (clamped by the caller) as its cell, at most
-// last_cell, and the fraction in that cell.
+// The first node of an interpolation stencil that starts `back` nodes
+// before v's cell: ⌊v⌋ − back, clamped to [0, last], and v's offset from it
+// (the fraction in the cell for a Hermite cubic, back 0; 0 to 3 for a cubic
+// Lagrange stencil, back 1). v >= 0 (clamped by the caller). Every look-up
+// finds its cells here, so the choice of path above is made once.
 template <typename T>
-struct CellSplit {
+struct StencilStart {
     std::size_t index;
-    T fraction;
+    T offset;
 };
 
 template <typename T>
-inline CellSplit<T> split_cell(T v, std::size_t last_cell) noexcept {
+inline StencilStart<T> stencil_start(T v, std::size_t back, std::size_t last) noexcept {
     if constexpr (rounds_in_one_instruction) {
-        T whole = std::trunc(v);
-        if (whole > static_cast<T>(last_cell)) whole = static_cast<T>(last_cell);
-        return {cell_index(whole), v - whole};
+        T node = std::trunc(v) - static_cast<T>(back);
+        if (!(node > T(0))) node = T(0);
+        if (node > static_cast<T>(last)) node = static_cast<T>(last);
+        return {cell_index(node), v - node};
     } else {
         std::size_t c = cell_index(v);
-        if (c > last_cell) c = last_cell;
+        c = c > back ? c - back : 0;
+        if (c > last) c = last;
         return {c, v - static_cast<T>(c)};
     }
 }
@@ -138,17 +143,16 @@ inline CellSplit<T> split_cell(T v, std::size_t last_cell) noexcept {
 // The line layout's look-up into out[0 .. lanes) (the table's vector
 // stride, >= the set count: the padding lanes come out 0); nodes >= 2.
 template <typename T, typename Lanes, typename Nodes>
-constexpr void hermite_line(const T* AMBC_RESTRICT table, Lanes lanes, Nodes nodes, T x_min, T step, T x,
-                            T* AMBC_RESTRICT out) noexcept {
+inline void hermite_line(const T* AMBC_RESTRICT table, Lanes lanes, Nodes nodes, T x_min, T step, T x,
+                         T* AMBC_RESTRICT out) noexcept {
     const std::size_t last = static_cast<std::size_t>(nodes) - 1;
     T v = (x - x_min) * (T(1) / step);
     if (!(v > T(0))) v = T(0);  // also catches NaN
     if (v > T(last)) v = T(last);
-    std::size_t m = detail::cell_index(v);
-    if (m > last - 1) m = last - 1;
-    const auto w = detail::hermite_weights(v - static_cast<T>(m));
+    const auto cell = detail::stencil_start(v, 0, last - 1);
+    const auto w = detail::hermite_weights(cell.offset);
     const std::size_t S = static_cast<std::size_t>(lanes);
-    const T* node = table + m * 2 * S;
+    const T* node = table + cell.index * 2 * S;
     for (std::size_t c = 0; c < S; ++c)
         out[c] = (w.value0 * node[c] + w.slope0 * node[S + c]) + (w.value1 * node[2 * S + c] + w.slope1 * node[3 * S + c]);
 }
@@ -163,17 +167,17 @@ inline void hermite_polar(const T* AMBC_RESTRICT table, Lanes lanes, Angles angl
     const T cells_per_quadrant = T(A / 4);
     T u = detail::diamond_angle(f2, f1) * cells_per_quadrant;
     if (!(u > T(0))) u = T(0);
-    const auto angle = detail::split_cell(u, A - 1);
+    const auto angle = detail::stencil_start(u, 0, A - 1);
     const std::size_t a = angle.index, a1 = a + 1 == A ? 0 : a + 1;
 
     T v = std::sqrt(f1 * f1 + f2 * f2) * (T(1) / step);
     if (!(v > T(0))) v = T(0);
     if (v > T(M - 1)) v = T(M - 1);
-    const auto magnitude = detail::split_cell(v, M - 2);
+    const auto magnitude = detail::stencil_start(v, 0, M - 2);
     const std::size_t m = magnitude.index;
 
-    const auto wr = detail::hermite_weights(magnitude.fraction);
-    const auto wt = detail::hermite_weights(angle.fraction);
+    const auto wr = detail::hermite_weights(magnitude.offset);
+    const auto wt = detail::hermite_weights(angle.offset);
     // The bicubic as two cubics: along the angle at both magnitude nodes (the
     // value and its d/ds), then along the magnitude. Each output is its own
     // short sum (no chain of 16 additions through out[]), the angle nodes'
@@ -197,18 +201,11 @@ inline void hermite_polar(const T* AMBC_RESTRICT table, Lanes lanes, Angles angl
 
 namespace detail {
 
-template <typename T, std::size_t Sets, std::size_t Lanes>
-constexpr std::array<T, Sets> first_lanes(const std::array<T, Lanes>& all) noexcept {
-    std::array<T, Sets> out{};
-    for (std::size_t c = 0; c < Sets; ++c) out[c] = all[c];
-    return out;
-}
-
-// first_lanes where constant evaluation is not needed: GCC copies the loop
-// above's 7 of 8 lanes by a 32-byte load at byte 24 of the 64-byte vector
+// The table's Sets entries of a look-up's Lanes. By memcpy: GCC copied a
+// loop's 7 of 8 lanes by a 32-byte load at byte 24 of the 64-byte vector
 // just stored, which the store cannot forward (a stall on every call,
-// ~1 ns of radial8_power's 7-current look-ups at -march=native); it copies
-// memcpy's bytes in loads that start where the store's halves do.
+// ~1 ns of radial8_power's 7-current look-ups at -march=native); memcpy's
+// bytes it copies in loads that start where the store's halves do.
 template <typename T, std::size_t Sets, std::size_t Lanes>
 inline std::array<T, Sets> copy_first_lanes(const std::array<T, Lanes>& all) noexcept {
     static_assert(std::is_trivially_copyable_v<T> && Sets <= Lanes, "lanes are plain scalars");
@@ -222,12 +219,12 @@ inline std::array<T, Sets> copy_first_lanes(const std::array<T, Lanes>& all) noe
 // x outside [x_min, x_min + (Nodes−1)·h] is clamped to the nearest end.
 // Lanes: the table's vector stride (padded_lane_count(Sets) in emitted code).
 template <typename T, std::size_t Sets, std::size_t Nodes, std::size_t Lanes = Sets>
-constexpr std::array<T, Sets> hermite_line(const std::array<T, Nodes * 2 * Lanes>& table, T x_min, T step, T x) noexcept {
+inline std::array<T, Sets> hermite_line(const std::array<T, Nodes * 2 * Lanes>& table, T x_min, T step, T x) noexcept {
     static_assert(Nodes >= 2, "a line table needs two nodes");
     static_assert(Lanes >= Sets, "a table vector holds every set");
     std::array<T, Lanes> out{};
     detail::hermite_line(table.data(), detail::Fixed<Lanes>{}, detail::Fixed<Nodes>{}, x_min, step, x, out.data());
-    return detail::first_lanes<T, Sets>(out);
+    return detail::copy_first_lanes<T, Sets>(out);
 }
 
 // (f1, f2) in polar form: magnitude clamped to s_max = (Magnitudes−1)·h,
@@ -263,23 +260,9 @@ template <typename T>
 inline LagrangeStencil<T> lagrange_stencil(T u, std::size_t cells) noexcept {
     if (!(u > T(0))) u = T(0);  // also catches NaN
     if (u > T(cells)) u = T(cells);
-    std::size_t first;
-    T a;  // u − first
-    if constexpr (rounds_in_one_instruction) {
-        T whole = std::trunc(u);
-        if (whole > static_cast<T>(cells - 1)) whole = static_cast<T>(cells - 1);
-        T first_node = whole > T(0) ? whole - T(1) : T(0);
-        if (first_node > static_cast<T>(cells - 3)) first_node = static_cast<T>(cells - 3);
-        first = cell_index(first_node);
-        a = u - first_node;
-    } else {
-        std::size_t c = cell_index(u);
-        if (c > cells - 1) c = cells - 1;
-        first = c > 0 ? c - 1 : 0;
-        if (first > cells - 3) first = cells - 3;
-        a = u - static_cast<T>(first);
-    }
-    const T b = a - T(1), d = a - T(2), e = a - T(3);
+    const auto start = stencil_start(u, 1, cells - 3);
+    const std::size_t first = start.index;
+    const T a = start.offset, b = a - T(1), d = a - T(2), e = a - T(3);
     constexpr T sixth = T(1) / T(6), half = T(1) / T(2);
     // Two dependent products per weight, not three: the weights are on the
     // flux-limited look-up's critical path twice (angle, then magnitude).
