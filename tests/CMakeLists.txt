@@ -218,3 +218,6 @@ add_test(NAME hostile_cli
   COMMAND ${CMAKE_COMMAND} -DAMBC=$<TARGET_FILE:ambc> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DCXX=${CMAKE_CXX_COMPILER} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/hostile_check
           -P ${CMAKE_CURRENT_SOURCE_DIR}/hostile_check.cmake)
+
+# Cortex-M4F/M7/M3 under QEMU (registered only where the cross toolchain and QEMU are).
+add_subdirectory(qemu)
