@@ -80,3 +80,16 @@ add_executable(bench_codegen bench_codegen.cpp)
 add_dependencies(bench_codegen bench_generated_headers)
 target_include_directories(bench_codegen PRIVATE ${AMBC_BENCH_GENERATED} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bench_codegen PRIVATE ambc::runtime benchmark::benchmark_main)
+
+# Firmware cost figures under QEMU (instructions per call, flash, stack, operations):
+# writes bench/qemu_costs.md and .json from tests/qemu's variants (bench/qemu_costs.cmake).
+if(TARGET ambc_qemu_host)
+  add_custom_target(bench-qemu-costs
+    COMMAND ${CMAKE_COMMAND} -DHOST=$<TARGET_FILE:ambc_qemu_host> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DQEMU=${AMBC_QEMU_ARM} -DGENERATOR=${CMAKE_GENERATOR} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/qemu_costs -DOUT_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/qemu_costs.cmake
+    DEPENDS ambc_qemu_host
+    COMMENT "Firmware cost table under QEMU -icount: bench/qemu_costs.md, bench/qemu_costs.json"
+    USES_TERMINAL)
+endif()
