@@ -14,11 +14,9 @@ namespace ambc::emit {
 
 namespace {
 
-std::string quoted(const std::string& s) {
-    std::string out = "\"";
-    for (char c : s) out += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
-    return out + "\"";
-}
+// A gnuplot string constant: single-quoted, which gnuplot runs no
+// `backquoted` command in (it does in double quotes).
+std::string quoted(const std::string& s) { return text::gnuplot_string(s); }
 
 
 constexpr const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
@@ -37,21 +35,6 @@ std::string style(std::size_t k, std::size_t points) {
 }
 
 }  // namespace
-
-std::string escape_html(const std::string& s) {
-    std::string out;
-    for (char c : s) {
-        switch (c) {
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '&': out += "&amp;"; break;
-            case '\'': out += "&#39;"; break;
-            case '"': out += "&quot;"; break;
-            default: out += c;
-        }
-    }
-    return out;
-}
 
 std::string axis_label(const std::string& label, const std::string& unit) {
     return unit.empty() ? label : label + " [" + unit + "]";
@@ -107,7 +90,8 @@ std::string plot_svg(const Plot& plot, int width, int height) {
     script << plot_command << "\nunset output\n";
     const fs::path script_path = dir / "plot.gp";
     std::ofstream(script_path) << script.str();
-    const std::string command = "gnuplot " + quoted(script_path.string()) + " 2> " + quoted((dir / "err.txt").string());
+    const std::string command =
+        "gnuplot " + text::shell_word(script_path.string()) + " 2> " + text::shell_word((dir / "err.txt").string());
     const int rc = std::system(command.c_str());
     std::ifstream svg_in(dir / "plot.svg");
     std::ostringstream svg;

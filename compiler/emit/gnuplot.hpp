@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "emit/text_escape.hpp"  // escape_html
+
 namespace ambc::emit {
 
 struct PlotSeries {
@@ -32,9 +34,6 @@ struct Plot {
     bool log_x = false;
     std::string extra;        // further gnuplot commands (e.g. "set yrange [-180:0]")
 };
-
-// Text made safe for HTML content and attribute values (< > & ' ").
-std::string escape_html(const std::string& s);
 
 // "label [unit]".
 std::string axis_label(const std::string& label, const std::string& unit);

@@ -9,6 +9,7 @@
 #include "ambc_version.hpp"
 #include "emit/gnuplot.hpp"
 #include "emit/template_renderer.hpp"
+#include "emit/text_escape.hpp"
 
 namespace ambc::emit {
 
@@ -588,16 +589,18 @@ std::string closed_loop_section(const json& report) {
 
 std::string html_report(const json& report) {
     TemplateContext context;
-    context.set("name", escape_html(report["name"].get<std::string>()));
-    context.set("title", escape_html(report["title"].get<std::string>()));
+    // The renderer escapes these for HTML (text_escape.hpp); the HTML
+    // fragments (SVG, sections) go in as they are, {{{...}}}.
+    context.set("name", report["name"].get<std::string>());
+    context.set("title", report["title"].get<std::string>());
     context.set("version", std::string(ambc::version));
-    context.set("spec", escape_html(report["spec"].get<std::string>()));
+    context.set("spec", report["spec"].get<std::string>());
     context.set("pole_count", std::to_string(report["poles"].size()));
     context.set("coil_count", std::to_string(report["coils"].get<int>()));
     context.set("current_count", std::to_string(report["independent_currents"].get<int>()));
     std::string dofs;
     for (const auto& d : report["dofs"]) dofs += (dofs.empty() ? "" : ", ") + d.get<std::string>();
-    context.set("dofs", escape_html(dofs));
+    context.set("dofs", dofs);
     context.set("stator_svg", stator_svg(report));
     context.set("stator_caption",
                 "Poles coloured by coil series set; grey with a red cross: failed coil. Pole width grows with its face "
@@ -612,7 +615,7 @@ std::string html_report(const json& report) {
         row.set("angle", p.contains("angle") ? fmt::format("{:.4g}", p["angle"].get<double>() * 180 / pi) : "");
         row.set("area", fmt::format("{:.4g}", p["area"].get<double>()));
         row.set("turns", fmt::format("{:g}", p["turns"].get<double>()));
-        row.set("gap", escape_html(p["gap"].get<std::string>()));
+        row.set("gap", p["gap"].get<std::string>());
         row.set("coil", coils[j].failed ? "failed"
                                         : fmt::format("set {} ({})", coils[j].set + 1, coils[j].sign < 0 ? "-" : "+"));
         rows.push_back(row);

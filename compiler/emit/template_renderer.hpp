@@ -1,11 +1,20 @@
-// Renders an embedded mustache template, refusing to emit text with a hole
-// or a value nobody reads.
+// Renders an embedded mustache template, refusing to emit text with a hole,
+// a value nobody reads, or a value that would change what the text means.
 //
-// kainjow mustache HTML-escapes by default and renders a missing variable as
-// empty text without a word; generated C++ must have neither, so this wrapper
-// turns escaping off and checks every tag against the context first. A key
-// the emitter sets but no tag of the template names is refused too: it is a
-// value the emitter computed for nothing, or a tag renamed on one side only.
+// kainjow mustache HTML-escapes every {{value}} and renders a missing
+// variable as empty text without a word. Here a template's language comes
+// from its name (header.hpp.mustache: C++; see text::language_of_template),
+// the template's text is followed in that language to find each {{value}}'s
+// place (code, comment or string), and the value goes through that place's
+// escape (emit/text_escape.hpp): a string gets its \" and \\, a comment
+// refuses a line break, */ and a trailing backslash, HTML gets entities. So
+// a new {{value}} is safe wherever it is put. {{{value}}} (or {{&value}})
+// inserts generated code or several lines as they are: only for text the
+// emitter made from numbers, names and escaped pieces.
+//
+// Every tag is checked against the context first; a key the emitter sets but
+// no tag of the template names is refused too: it is a value the emitter
+// computed for nothing, or a tag renamed on one side only.
 #pragma once
 
 #include <kainjow/mustache.hpp>
@@ -32,8 +41,9 @@ private:
 };
 
 // Throws std::logic_error naming the template and the tag when a variable or
-// section the template uses is absent from the context, or a key of the
-// context is named by no tag (a bug in the emitter, never a user error).
+// section the template uses is absent from the context, a key of the
+// context is named by no tag, or a value has no safe form in its place (a
+// bug in the emitter or a gap in the front end's checks, never a user error).
 // Tags are read with mustache's delimiter changes ({{=<% %>=}}).
 std::string render_template(const std::string& template_name, const TemplateContext& context);
 // The same for a template given as text (tests).

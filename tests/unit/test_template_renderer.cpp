@@ -25,21 +25,22 @@ TemplateContext with_rows() {
     return context;
 }
 
-TEST(TemplateRenderer, RendersWithoutEscapingAndThroughDelimiterChanges) {
+// (The escapes of each value's place: tests/unit/test_text_escape.cpp.)
+TEST(TemplateRenderer, RendersThroughDelimiterChanges) {
     const std::string text = "{{name}} <{{{name}}}> = {{=<% %>=}}{{<%#rows%><%value%>,<%/rows%>}}<%={{ }}=%> {{name}}";
-    EXPECT_EQ(render_template_text("t", text, with_rows()), "radial8 <radial8> = {{1,2,3,}} radial8");
+    EXPECT_EQ(render_template_text("t.hpp.mustache", text, with_rows()), "radial8 <radial8> = {{1,2,3,}} radial8");
 }
 
 TEST(TemplateRenderer, RefusesATagTheEmitterDidNotSet) {
-    EXPECT_THROW(render_template_text("t", "{{name}} {{title}}", with_rows()), std::logic_error);
+    EXPECT_THROW(render_template_text("t.hpp.mustache", "{{name}} {{title}}", with_rows()), std::logic_error);
     // also behind a changed delimiter, and inside a section
-    EXPECT_THROW(render_template_text("t", "{{=<% %>=}}<%title%>", with_rows()), std::logic_error);
-    EXPECT_THROW(render_template_text("t", "{{#rows}}{{values}}{{/rows}} {{name}}", with_rows()), std::logic_error);
+    EXPECT_THROW(render_template_text("t.hpp.mustache", "{{=<% %>=}}<%title%>", with_rows()), std::logic_error);
+    EXPECT_THROW(render_template_text("t.hpp.mustache", "{{#rows}}{{values}}{{/rows}} {{name}}", with_rows()), std::logic_error);
 }
 
 TEST(TemplateRenderer, RefusesAKeyNoTagUses) {
     try {
-        render_template_text("t.mustache", "{{name}}", with_rows());  // rows set, never used
+        render_template_text("t.hpp.mustache", "{{name}}", with_rows());  // rows set, never used
         FAIL() << "an unused key was accepted";
     } catch (const std::logic_error& e) {
         EXPECT_NE(std::string(e.what()).find("'rows'"), std::string::npos) << e.what();

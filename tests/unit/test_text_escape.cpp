@@ -1,0 +1,212 @@
+// Text from a spec on its way into other tools' languages (issue 24): the
+// escapes of emit/text_escape.hpp for each language and place, the
+// renderer's choice of place from a template's text, the front end refusing
+// what no comment can carry (and nothing a comment can), and the tools
+// themselves reading the escaped text back: gnuplot and the shell here, the
+// C++ compiler, Octave, gmsh and GetDP in tests/hostile_names_check.cmake.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "emit/template_renderer.hpp"
+#include "emit/text_escape.hpp"
+#include "fem/cross_section.hpp"
+#include "frontend/spec_reader.hpp"
+#include "ir/diagnostics.hpp"
+#include "pipeline.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ambc::emit::render_template_text;
+using ambc::emit::TemplateContext;
+namespace text = ambc::emit::text;
+using text::Language;
+using text::Place;
+
+const std::vector<std::string> line_breaks_and_controls = {"a\nb", "a\rb", "a\tb", std::string("a\0b", 3), "a\x7f",
+                                                           "a\xC2\x85" "b" /* NEL */, "a\xE2\x80\xA8" "b" /* U+2028 */,
+                                                           "a\xE2\x80\xAE" "b" /* U+202E, right-to-left override */,
+                                                           "a\xE2\x81\xA6" "b" /* U+2066 */, "\xff" /* not UTF-8 */};
+
+TEST(TextEscape, EveryPlaceRefusesLineBreaksControlsAndBidiCharacters) {
+    const std::vector<std::pair<Language, Place>> places = {
+        {Language::cxx, Place::code},           {Language::cxx, Place::line_comment},  {Language::cxx, Place::block_comment},
+        {Language::cxx, Place::string},         {Language::cxx, Place::character},     {Language::octave, Place::code},
+        {Language::octave, Place::line_comment}, {Language::octave, Place::string},    {Language::octave, Place::single_quoted},
+        {Language::gmsh, Place::line_comment},  {Language::gmsh, Place::string},       {Language::getdp, Place::line_comment},
+        {Language::html, Place::html}};
+    for (const auto& [language, place] : places)
+        for (const auto& value : line_breaks_and_controls)
+            EXPECT_THROW(text::escape(language, place, value), text::UnsafeText)
+                << text::language_name(language) << " " << text::place_name(place) << ": " << value;
+}
+
+TEST(TextEscape, CxxStringsAndCharactersAreEscapedCommentsRefuseWhatEndsOrSplicesThem) {
+    EXPECT_EQ(text::escape(Language::cxx, Place::string, R"(say "hi" \ ??/ it's)"), R"(say \"hi\" \\ ?\?/ it's)");
+    EXPECT_EQ(text::escape(Language::cxx, Place::character, "'"), R"(\')");
+    // A // comment carries quotes, a backslash inside, */ and /*.
+    const std::string plain = R"(quotes " ' \ inside, */ and /* and // too)";
+    EXPECT_EQ(text::escape(Language::cxx, Place::line_comment, plain), plain);
+    EXPECT_THROW(text::escape(Language::cxx, Place::line_comment, "ends in \\"), text::UnsafeText);
+    EXPECT_THROW(text::escape(Language::cxx, Place::line_comment, "ends in \\  "), text::UnsafeText);
+    EXPECT_THROW(text::escape(Language::cxx, Place::line_comment, "trigraph ?\?/ inside"), text::UnsafeText);
+    EXPECT_THROW(text::escape(Language::cxx, Place::block_comment, "closes */ it"), text::UnsafeText);
+    EXPECT_THROW(text::escape(Language::cxx, Place::block_comment, "nests /* one"), text::UnsafeText);
+    for (const char* code : {"\"s\"", "'c'", "a // b", "a /* b", "x \\", "a ?? b"})
+        EXPECT_THROW(text::escape(Language::cxx, Place::code, code), text::UnsafeText) << code;
+    EXPECT_EQ(text::escape(Language::cxx, Place::code, "{{0.5, -1}, {2e-3, 4}}"), "{{0.5, -1}, {2e-3, 4}}");
+}
+
+TEST(TextEscape, OctaveGmshGetdpAndHtml) {
+    EXPECT_EQ(text::escape(Language::octave, Place::single_quoted, R"(it's "q" \n)"), R"(it''s "q" \n)");
+    EXPECT_EQ(text::escape(Language::octave, Place::string, R"(it's "q" \n)"), R"(it's \"q\" \\n)");
+    // Octave ends a comment at the line break whatever precedes it (measured: \ and ... do not continue it).
+    EXPECT_EQ(text::escape(Language::octave, Place::line_comment, R"(50% 'q' "q" ... \)"), R"(50% 'q' "q" ... \)");
+    for (const char* code : {"a % b", "a # b", "'s'", "\"s\"", "a ..."})
+        EXPECT_THROW(text::escape(Language::octave, Place::code, code), text::UnsafeText) << code;
+    // gmsh has no escape in a string: a " cannot be in one, and % is Printf's.
+    EXPECT_THROW(text::escape(Language::gmsh, Place::string, "a \" b"), text::UnsafeText);
+    EXPECT_THROW(text::escape(Language::getdp, Place::string, "50%"), text::UnsafeText);
+    EXPECT_EQ(text::escape(Language::gmsh, Place::line_comment, "a \\"), "a \\");  // measured: does not continue
+    EXPECT_EQ(text::escape(Language::html, Place::html, R"(<b class='x'>"&"</b>)"),
+              "&lt;b class=&#39;x&#39;&gt;&quot;&amp;&quot;&lt;/b&gt;");
+}
+
+// Where the template lexer puts a value, language by language.
+Place place_after(Language language, const std::string& literal) {
+    text::Lexer lexer(language);
+    lexer.feed(literal);
+    return lexer.place();
+}
+
+TEST(TextEscape, LexerFollowsCommentsStringsAndCode) {
+    EXPECT_EQ(place_after(Language::cxx, "int a = "), Place::code);
+    EXPECT_EQ(place_after(Language::cxx, "int a = 1;  // "), Place::line_comment);
+    EXPECT_EQ(place_after(Language::cxx, "// \"x\n"), Place::code);
+    EXPECT_EQ(place_after(Language::cxx, "/* a \" b "), Place::block_comment);
+    EXPECT_EQ(place_after(Language::cxx, "/* a */ const char* s = \"a \\\" "), Place::string);
+    EXPECT_EQ(place_after(Language::cxx, "#include \""), Place::string);
+    EXPECT_EQ(place_after(Language::cxx, "char c = '"), Place::character);
+    EXPECT_EQ(place_after(Language::cxx, "int n = 1'000; // "), Place::line_comment);  // a digit separator
+    EXPECT_THROW(place_after(Language::cxx, "auto s = R\"(x"), std::logic_error);
+    EXPECT_THROW(place_after(Language::cxx, "const char* s = \"open\n"), std::logic_error);
+    EXPECT_EQ(place_after(Language::octave, "x = 'a''b"), Place::single_quoted);
+    EXPECT_EQ(place_after(Language::octave, "x = y' + "), Place::code);  // a transpose
+    EXPECT_EQ(place_after(Language::octave, "x = \"a\"\"b"), Place::string);
+    EXPECT_EQ(place_after(Language::octave, "x = 1; % 'a "), Place::line_comment);
+    EXPECT_EQ(place_after(Language::octave, "x = [1, ... "), Place::line_comment);
+    EXPECT_THROW(place_after(Language::octave, "%{\n"), std::logic_error);
+    EXPECT_EQ(place_after(Language::gmsh, "Printf(\"a \\"), Place::string);  // no escapes in gmsh: still open
+    EXPECT_EQ(place_after(Language::gmsh, "x = 'a"), Place::code);
+}
+
+TEST(TextEscape, TheRendererEscapesEachValueForItsPlace) {
+    TemplateContext context;
+    context.set("t", std::string(R"(say "hi" \ there)"));
+    context.set("n", std::string("42"));
+    const std::string cxx = "// {{t}}\nconst char* s = \"{{t}}\";\nint x = {{n}};  // {{n}}\n";
+    EXPECT_EQ(render_template_text("t.hpp.mustache", cxx, context),
+              "// say \"hi\" \\ there\nconst char* s = \"say \\\"hi\\\" \\\\ there\";\nint x = 42;  // 42\n");
+    TemplateContext m;
+    m.set("t", std::string(R"(it's "q")"));
+    EXPECT_EQ(render_template_text("t.m.mustache", "% {{t}}\nx = '{{t}}';\ny = \"{{t}}\";\n", m),
+              "% it's \"q\"\nx = 'it''s \"q\"';\ny = \"it's \\\"q\\\"\";\n");
+    TemplateContext h;
+    h.set("t", std::string("<b>&</b>"));
+    EXPECT_EQ(render_template_text("t.html.mustache", "<h1 title='{{t}}'>{{t}}</h1>", h),
+              "<h1 title='&lt;b&gt;&amp;&lt;/b&gt;'>&lt;b&gt;&amp;&lt;/b&gt;</h1>");
+}
+
+std::string render_failure(const std::string& name, const std::string& text, const TemplateContext& context) {
+    try {
+        render_template_text(name, text, context);
+    } catch (const std::logic_error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(TextEscape, TheRendererRefusesAValueItsPlaceCannotCarry) {
+    TemplateContext context;
+    context.set("t", std::string("q\nnamespace evil {}"));
+    const std::string message = render_failure("x.hpp.mustache", "// from {{t}}.\n", context);
+    EXPECT_NE(message.find("x.hpp.mustache: line 1: the value of 't' cannot be in a C++ line comment: it contains a line break"),
+              std::string::npos)
+        << message;
+    // Raw values ({{{t}}}) are the emitter's own code and go in as they are.
+    EXPECT_EQ(render_template_text("x.hpp.mustache", "{{{t}}}\n", context), "q\nnamespace evil {}\n");
+    TemplateContext g;
+    g.set("t", std::string("a\nSystemCall \"id\";"));
+    EXPECT_NE(render_failure("x.geo.mustache", "// {{t}}: model\n", g).find("line break"), std::string::npos);
+    EXPECT_NE(render_failure("x.txt.mustache", "{{t}}", g).find("no language"), std::string::npos);
+}
+
+TEST(TextEscape, TheRendererRefusesValuesThatJoinTheTextBesideThem) {
+    // Each value is safe alone; beside a / it makes // or /*.
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"/2", "int x = 1/{{n}};\n"}, {"*2", "int x = 1/{{n}};\n"}, {"2/", "int x = {{n}}/2;\n"}, {"", "int x = 1/{{n}}/2;\n"}};
+    for (const auto& [value, around] : cases) {
+        TemplateContext context;
+        context.set("n", value);
+        EXPECT_NE(render_failure("x.hpp.mustache", around, context).find("comment delimiter"), std::string::npos) << value;
+    }
+    TemplateContext q;
+    q.set("t", std::string("what?"));
+    EXPECT_NE(render_failure("x.hpp.mustache", "// {{t}}?/\n", q).find("trigraph"), std::string::npos);
+    // A section must end in the place it starts in, or what follows it has two places.
+    TemplateContext rows;
+    rows.set("rows", kainjow::mustache::data{kainjow::mustache::data::type::list});
+    rows.set("n", std::string("1"));
+    EXPECT_NE(render_failure("x.hpp.mustache", "{{#rows}}// {{/rows}}int x = {{n}};\n", rows).find("starts in a code"),
+              std::string::npos);
+}
+
+// Output of a command run by the shell.
+std::string run(const std::string& command, int& status) {
+    std::string out;
+    FILE* pipe = ::popen(command.c_str(), "r");
+    if (pipe == nullptr) return out;
+    std::array<char, 4096> buffer{};
+    for (std::size_t n; (n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0;) out.append(buffer.data(), n);
+    status = ::pclose(pipe);
+    return out;
+}
+
+const std::vector<std::string> hostile_words = {"it's", "`touch MARKER`", "$(touch MARKER)", "a \\n b \\\\ \"q\"", "@x ${HOME}", "%s %d"};
+
+// gnuplot prints each escaped string back as it was, and runs none of the
+// backquoted commands (which it runs in a double-quoted string).
+TEST(TextEscape, GnuplotAndTheShellReadTheEscapedTextBack) {
+    const fs::path dir = fs::temp_directory_path() / ("ambc-escape-test-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    std::string script = "set print '-'\n";
+    for (const auto& word : hostile_words) script += "set title " + text::gnuplot_string(word) + "\nprint " + text::gnuplot_string(word) + "\n";
+    std::ofstream(dir / "t.gp") << script;
+    int status = -1;
+    const std::string printed = run("cd " + text::shell_word(dir.string()) + " && gnuplot t.gp 2>&1", status);
+    std::string expected;
+    for (const auto& word : hostile_words) expected += word + "\n";
+    EXPECT_EQ(status, 0) << printed;
+    EXPECT_EQ(printed, expected);
+    for (const auto& word : hostile_words) {
+        status = -1;
+        EXPECT_EQ(run("cd " + text::shell_word(dir.string()) + " && printf '%s' " + text::shell_word(word), status), word);
+        EXPECT_EQ(status, 0);
+    }
+    EXPECT_FALSE(fs::exists(dir / "MARKER"));
+    EXPECT_THROW(text::gnuplot_string("a\nshell"), text::UnsafeText);
+    fs::remove_all(dir);
+}
+
+}  // namespace
