@@ -9,6 +9,7 @@
 #include "emit/cxx_codegen.hpp"
 #include "emit/cxx_literals.hpp"
 #include "emit/template_renderer.hpp"
+#include "emit/text_escape.hpp"
 #include "model/linearization_equations.hpp"
 #include "solve/bias/bias_bank.hpp"
 
@@ -31,7 +32,7 @@ GeneratedFile emit_bias_header(const model::MagneticModel& model, const solve::N
     TemplateContext context;
     context.set("name", a.name);
     context.set("version", std::string(ambc::version));
-    context.set("spec", a.spec_basename);
+    context.set("spec", text::shown_file_name(a.spec_basename));
     context.set("eq27_tolerance", scalar_literal(solve::eq27_tolerance));  // the firmware Newton's default
     // One bit per coil and one more for fault_mask::unknown_coil, so that no shift reaches the width.
     context.set("mask_type", sets < 8 ? "std::uint8_t" : sets < 16 ? "std::uint16_t" : sets < 32 ? "std::uint32_t" : "std::uint64_t");

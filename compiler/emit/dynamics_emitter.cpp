@@ -9,6 +9,7 @@
 #include "emit/cxx_literals.hpp"
 #include "emit/json_values.hpp"
 #include "emit/template_renderer.hpp"
+#include "emit/text_escape.hpp"
 #include "solve/nominal.hpp"
 
 namespace ambc::emit {
@@ -483,7 +484,7 @@ std::vector<GeneratedFile> emit_dynamics(const model::MagneticModel& model, cons
     context.set("name", a.name);
     context.set("title", a.title.empty() ? std::string("actuator model") : a.title);
     context.set("version", std::string(ambc::version));
-    context.set("spec", a.spec_basename);
+    context.set("spec", text::shown_file_name(a.spec_basename));
     context.set("voltage_gain", el.amplifier.voltage_gain.source_text);
     context.set("current_gain", el.amplifier.current_gain.source_text);
     context.set("sense_resistance", fmt::format("{:g}", d.sense_resistance));
@@ -547,7 +548,7 @@ std::vector<GeneratedFile> emit_dynamics(const model::MagneticModel& model, cons
     m_context.set("name", a.name);
     m_context.set("title", a.title.empty() ? std::string("actuator model") : a.title);
     m_context.set("version", std::string(ambc::version));
-    m_context.set("spec", a.spec_basename);
+    m_context.set("spec", text::shown_file_name(a.spec_basename));
     m_context.set("body", body);
 
     return {{a.name + "/" + a.name + "_dynamics.hpp", render_template("dynamics.hpp.mustache", context)},

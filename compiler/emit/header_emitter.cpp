@@ -14,6 +14,7 @@
 #include "emit/cxx_literals.hpp"
 #include "emit/output_plan.hpp"
 #include "emit/template_renderer.hpp"
+#include "emit/text_escape.hpp"
 #include "model/staged_model.hpp"
 
 namespace ambc::emit {
@@ -157,7 +158,7 @@ GeneratedFile emit_header(const model::MagneticModel& model, const solve::Nomina
     context.set("name", a.name);
     context.set("title", a.title.empty() ? std::string("actuator model") : a.title);
     context.set("version", std::string(ambc::version));
-    context.set("spec", a.spec_basename);
+    context.set("spec", text::shown_file_name(a.spec_basename));
     std::string companions;
     for (const auto& file : output_files(a))
         if (file != a.name + "/" + a.name + ".hpp")

@@ -594,7 +594,7 @@ std::string html_report(const json& report) {
     context.set("name", report["name"].get<std::string>());
     context.set("title", report["title"].get<std::string>());
     context.set("version", std::string(ambc::version));
-    context.set("spec", report["spec"].get<std::string>());
+    context.set("spec", text::shown_file_name(report["spec"].get<std::string>()));
     context.set("pole_count", std::to_string(report["poles"].size()));
     context.set("coil_count", std::to_string(report["coils"].get<int>()));
     context.set("current_count", std::to_string(report["independent_currents"].get<int>()));

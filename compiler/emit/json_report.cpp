@@ -8,6 +8,7 @@
 #include "emit/dynamics_emitter.hpp"
 #include "emit/json_values.hpp"
 #include "emit/power_optimal_json.hpp"
+#include "emit/text_escape.hpp"
 
 namespace ambc::emit {
 
@@ -23,7 +24,9 @@ json json_report(const model::MagneticModel& model, const solve::NominalModel& n
     json report;
     report["name"] = a.name;
     report["title"] = a.title;
-    report["spec"] = a.spec_basename;
+    // The full file name (the generated code shows it reduced to a safe
+    // form), as UTF-8: JSON has no other text.
+    report["spec"] = text::json_string(a.spec_basename);
     report["ambc_version"] = ambc::version;
 
     report["dofs"] = json::array();

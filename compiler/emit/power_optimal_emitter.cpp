@@ -10,6 +10,7 @@
 #include "emit/cxx_codegen.hpp"
 #include "emit/cxx_literals.hpp"
 #include "emit/template_renderer.hpp"
+#include "emit/text_escape.hpp"
 
 namespace ambc::emit {
 
@@ -157,7 +158,7 @@ GeneratedFile emit_power_optimal_header(const model::MagneticModel& model, const
     TemplateContext context;
     context.set("name", a.name);
     context.set("version", std::string(ambc::version));
-    context.set("spec", a.spec_basename);
+    context.set("spec", text::shown_file_name(a.spec_basename));
     context.set("max_residual", fmt::format("{:.2g}", t.max_residual));
     context.set("max_force_error", fmt::format("{:.2g}", 100 * t.max_force_error));
     context.set("interpolation_samples", std::to_string(t.interpolation_samples));

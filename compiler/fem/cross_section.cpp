@@ -8,6 +8,7 @@
 
 #include "ambc_version.hpp"
 #include "emit/template_renderer.hpp"
+#include "emit/text_escape.hpp"
 #include "solve/nominal.hpp"
 
 namespace ambc::fem {
@@ -95,7 +96,7 @@ PoleProbe pole_probe(const CrossSection& s, std::size_t pole) {
 
 std::string geo_file(const CrossSection& s, const OperatingPoint& point, const MeshOptions& mesh) {
     emit::TemplateContext context;
-    context.set("spec", s.spec);
+    context.set("spec", emit::text::shown_file_name(s.spec));
     context.set("version", std::string(ambc::version));
     context.set("point", point.label);
     context.set("rotor_radius", number(s.rotor_radius));
@@ -150,7 +151,7 @@ std::string geo_file(const CrossSection& s, const OperatingPoint& point, const M
 
 std::string pro_file(const CrossSection& s, const OperatingPoint& point, double relative_permeability) {
     emit::TemplateContext context;
-    context.set("spec", s.spec);
+    context.set("spec", emit::text::shown_file_name(s.spec));
     context.set("version", std::string(ambc::version));
     context.set("point", point.label);
     context.set("relative_permeability", number(relative_permeability));

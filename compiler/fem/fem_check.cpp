@@ -493,7 +493,7 @@ double force_scale(const FemCheck& c) {
 
 nlohmann::ordered_json fem_json(const FemCheck& c) {
     nlohmann::ordered_json j;
-    j["spec"] = c.spec;
+    j["spec"] = emit::text::json_string(c.spec);  // the full file name, as UTF-8
     j["name"] = c.name;
     const auto& s = c.section;
     j["geometry"] = {{"rotor_radius", s.rotor_radius}, {"bore_radius", s.bore_radius},  {"gap", s.gap},
@@ -660,7 +660,7 @@ std::string fem_table(const FemCheck& c) {
 
 emit::Plot fem_plot(const FemCheck& c) {
     emit::Plot plot;
-    plot.title = c.spec + ": force on the rotor, circuit model and finite elements";
+    plot.title = emit::text::shown_file_name(c.spec) + ": force on the rotor, circuit model and finite elements";
     plot.x_label = "operating point";
     plot.x_unit = "";
     plot.y_label = "force";

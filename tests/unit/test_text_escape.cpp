@@ -172,6 +172,62 @@ TEST(TextEscape, TheRendererRefusesValuesThatJoinTheTextBesideThem) {
               std::string::npos);
 }
 
+TEST(TextEscape, FileNamesAreShownInASafeFormAndInFullInTheJson) {
+    EXPECT_EQ(text::shown_file_name("specs/radial8_fem.yaml"), "radial8_fem.yaml");
+    EXPECT_EQ(text::shown_file_name("a+b-c.1.yaml"), "a+b-c.1.yaml");
+    EXPECT_EQ(text::shown_file_name("dir/t\nsystem('id > PWNED.txt');\n%.yaml"), "t_system__id___PWNED.txt_____.yaml");
+    EXPECT_EQ(text::shown_file_name("r\xC3\xA9sum\xC3\xA9.yaml"), "r_sum_.yaml");  // one '_' per character
+    EXPECT_EQ(text::shown_file_name("x\xff.yaml"), "x_.yaml");
+    EXPECT_EQ(text::json_string("x\xff\n.yaml"), "x\xEF\xBF\xBD\n.yaml");
+
+    // A whole compile under a name that is neither one line nor UTF-8: every
+    // generated file shows the safe form, the JSON report the full name.
+    std::ifstream in(std::string(AMBC_SOURCE_DIR) + "/specs/quad4.yaml");
+    std::stringstream quad4;
+    quad4 << in.rdbuf();
+    const std::string name = "dir/q\nnamespace evil {}\n\xff.yaml";
+    const auto compilation = ambc::compile_actuator(ambc::spec::read_spec_text(quad4.str(), name));
+    const auto files = ambc::generate_files(compilation);
+    ASSERT_GE(files.size(), 2u);
+    for (const auto& file : files) {
+        SCOPED_TRACE(file.relative_path);
+        const auto& path = file.relative_path;
+        if (path.size() > 5 && path.substr(path.size() - 5) == ".json") {
+            const auto json = nlohmann::json::parse(file.content);
+            EXPECT_EQ(json["spec"].get<std::string>(), "q\nnamespace evil {}\n\xEF\xBF\xBD.yaml");
+        } else {
+            EXPECT_EQ(file.content.find("namespace evil"), std::string::npos);
+            EXPECT_NE(file.content.find("from q_namespace_evil_____.yaml."), std::string::npos);
+        }
+    }
+}
+
+// radial8_fem's cross-section (specs/radial8_fem.yaml) under the issue's
+// file name: the gmsh and GetDP files differ from the plain name's in their
+// first line only, where the name is shown safe.
+TEST(TextEscape, FemFilesUnderAHostileNameDifferOnlyInTheShownName) {
+    std::ifstream in(std::string(AMBC_SOURCE_DIR) + "/specs/radial8_fem.yaml");
+    std::stringstream spec;
+    spec << in.rdbuf();
+    const std::string hostile = "f\nSystemCall \"id > ${TMPDIR}_x\";\nx.yaml";
+    const auto plain_section = ambc::fem::cross_section(ambc::spec::read_spec_text(spec.str(), "radial8_fem.yaml"));
+    const auto hostile_section = ambc::fem::cross_section(ambc::spec::read_spec_text(spec.str(), hostile));
+    ambc::fem::OperatingPoint point;
+    point.label = "nominal";
+    point.ampere_turns.assign(plain_section.pole_angles.size(), 200.0);
+    const auto first_line_replaced = [](std::string file, const std::string& shown) {
+        const auto end = file.find('\n');
+        EXPECT_EQ(file.substr(0, 3 + shown.size() + 1), "// " + shown + ":");
+        return file.substr(end);
+    };
+    const std::string shown = "f_SystemCall__id_____TMPDIR__x___x.yaml";
+    const std::string geo = ambc::fem::geo_file(hostile_section, point, {});
+    const std::string pro = ambc::fem::pro_file(hostile_section, point, 1e4);
+    EXPECT_EQ(geo.find("SystemCall \""), std::string::npos);
+    EXPECT_EQ(first_line_replaced(geo, shown), first_line_replaced(ambc::fem::geo_file(plain_section, point, {}), "radial8_fem.yaml"));
+    EXPECT_EQ(first_line_replaced(pro, shown), first_line_replaced(ambc::fem::pro_file(plain_section, point, 1e4), "radial8_fem.yaml"));
+}
+
 // Output of a command run by the shell.
 std::string run(const std::string& command, int& status) {
     std::string out;
