@@ -218,3 +218,13 @@ add_test(NAME hostile_cli
   COMMAND ${CMAKE_COMMAND} -DAMBC=$<TARGET_FILE:ambc> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DCXX=${CMAKE_CXX_COMPILER} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/hostile_check
           -P ${CMAKE_CURRENT_SOURCE_DIR}/hostile_check.cmake)
+
+# Hostile spec file names and titles (issue 24): a name with a SystemCall, a
+# C++ namespace or an Octave system() on lines of its own, and titles a
+# comment cannot carry, through the C++ compiler (-Werror, -trigraphs),
+# Octave, gmsh and GetDP (one `ambc fem` run): nothing runs, nothing changes
+# meaning. About 5 s of CPU, most of it the fem run.
+add_test(NAME hostile_file_names
+  COMMAND ${CMAKE_COMMAND} -DAMBC=$<TARGET_FILE:ambc> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DCXX=${CMAKE_CXX_COMPILER} "-DOCTAVE=${AMBC_OCTAVE}" -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/hostile_names
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/hostile_names_check.cmake)

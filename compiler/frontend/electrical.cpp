@@ -10,6 +10,24 @@
 
 namespace ambc::spec::detail {
 
+namespace {
+
+// An expression's text as one line, each run of white space one space: a
+// YAML block scalar keeps its line breaks, and the text is shown in comments
+// of the generated code (G_V(s) = ..., C(s) = ...), which a line break ends.
+std::string one_line(const std::string& text) {
+    std::string out;
+    for (const char c : text) {
+        const bool space = c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
+        if (!space) out += c;
+        else if (!out.empty() && out.back() != ' ') out += ' ';
+    }
+    if (!out.empty() && out.back() == ' ') out.pop_back();
+    return out;
+}
+
+}  // namespace
+
 // A rational function of the Laplace variable s (or, for a discrete
 // controller, of z), split exactly into numerator and denominator polynomials.
 std::optional<ir::TransferFunction> SpecReader::read_transfer_function(const Field& field, RationalUse use) {
@@ -41,7 +59,7 @@ std::optional<ir::TransferFunction> SpecReader::read_transfer_function(const Exp
         return std::nullopt;
     }
     ir::TransferFunction tf;
-    tf.source_text = text.text;
+    tf.source_text = one_line(text.text);
     tf.where = where;
     const int num_degree = num.degree(variable);
     const int den_degree = den.degree(variable);
@@ -325,7 +343,7 @@ std::optional<ir::TransferFunction> SpecReader::read_pid(const Field& field) {
             continue;
         }
         gain[key] = *v;
-        text += (text.empty() ? "" : ", ") + std::string(key) + " = " + expression_text_of(f->value).text +
+        text += (text.empty() ? "" : ", ") + std::string(key) + " = " + one_line(expression_text_of(f->value).text) +
                 (cutoff ? " Hz" : "");
     }
     if (!ok) return std::nullopt;

@@ -407,8 +407,66 @@ void SpecReader::require(const Fields& fields, const std::string& key, const std
                                    : "missing required key '" + key + "' in " + context);
 }
 
-// Strings reach C++ comments and JSON: a line break would end a comment
-// and let text escape into code, and JSON needs valid UTF-8.
+namespace {
+
+// The code points of valid UTF-8 text.
+std::vector<char32_t> code_points(std::string_view s) {
+    std::vector<char32_t> out;
+    for (std::size_t i = 0; i < s.size();) {
+        const auto c = static_cast<unsigned char>(s[i]);
+        const std::size_t extra = c < 0x80 ? 0 : (c & 0xE0) == 0xC0 ? 1 : (c & 0xF0) == 0xE0 ? 2 : 3;
+        char32_t code = extra == 0 ? c : extra == 1 ? (c & 0x1F) : extra == 2 ? (c & 0x0F) : (c & 0x07);
+        for (std::size_t k = 1; k <= extra; ++k) code = (code << 6) | (static_cast<unsigned char>(s[i + k]) & 0x3F);
+        out.push_back(code);
+        i += extra + 1;
+    }
+    return out;
+}
+
+// Why a one-line text (a title, a label) cannot go into the comments of the
+// files ambc writes, or nothing. These are refused, not escaped: a comment
+// has no escape, so any rewriting would change the text the designer reads,
+// and none of them has a use in a title (issue 24).
+//  - A line break or another control character (C0, DEL, C1, U+2028/2029)
+//    ends a comment in C++, Octave, gmsh and GetDP: what follows is code.
+//  - A bidirectional formatting character makes a comment read differently
+//    from what the compiler sees (CVE-2021-42574; GCC's -Wbidi-chars).
+//  - A backslash at the end (spaces after it too, for GCC) continues a C or
+//    C++ // comment onto the next line of code.
+//  - ?? starts every trigraph, and ??/ is a backslash to a C compiler or a
+//    C++ one before C++17 or with -trigraphs: at a line's end, a splice.
+//  - /* and */ open and close block comments (C, C++, gmsh, GetDP).
+// emit/text_escape.cpp refuses the same in every comment it writes (as an
+// internal error: this check comes first); tests/unit/test_text_escape.cpp
+// holds the two together.
+std::optional<std::string> comment_text_problem(std::string_view text) {
+    for (const char32_t c : code_points(text)) {
+        if (c < 0x20 || c == 0x7F || (c >= 0x80 && c < 0xA0) || c == 0x2028 || c == 0x2029)
+            return std::string("must be one line without control characters");
+        if (c == 0x061C || c == 0x200E || c == 0x200F || (c >= 0x202A && c <= 0x202E) || (c >= 0x2066 && c <= 0x2069))
+            return fmt::format("contains the bidirectional formatting character U+{:04X}, which makes a comment of the "
+                               "generated code read differently from what a compiler sees",
+                               static_cast<unsigned>(c));
+    }
+    const auto last = text.find_last_not_of(' ');
+    if (last != std::string_view::npos && text[last] == '\\')
+        return std::string("ends in a backslash, which would continue a C or C++ comment of the generated header onto "
+                           "its next line");
+    if (text.find("??") != std::string_view::npos)
+        return std::string("contains '?\?', which starts a trigraph in C and C++ ('?\?/' is a backslash to a compiler "
+                           "with trigraphs): write '? ?'");
+    for (const char* delimiter : {"/*", "*/"})
+        if (text.find(delimiter) != std::string_view::npos)
+            return fmt::format("contains '{}', which {} a block comment in C, C++, gmsh and GetDP", delimiter,
+                               delimiter[0] == '/' ? "opens" : "closes");
+    return std::nullopt;
+}
+
+}  // namespace
+
+// Strings reach the comments of generated code (C++, Octave, gmsh, GetDP),
+// HTML and JSON: JSON needs valid UTF-8, and a comment refuses what
+// comment_text_problem names.
 std::optional<std::string> SpecReader::read_string(const Field& field) {
     if (!field.value.IsScalar()) {
         error(location(field), "expected a string for '" + field.key + "', got " + kind_of(field.value));
@@ -419,8 +477,8 @@ std::optional<std::string> SpecReader::read_string(const Field& field) {
         error(location(field), "'" + field.key + "' is not valid UTF-8");
         return std::nullopt;
     }
-    if (std::any_of(text.begin(), text.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; })) {
-        error(location(field), "'" + field.key + "' must be one line without control characters");
+    if (const auto problem = comment_text_problem(text)) {
+        error(location(field), "'" + field.key + "' " + *problem);
         return std::nullopt;
     }
     return text;

@@ -172,6 +172,69 @@ TEST(TextEscape, TheRendererRefusesValuesThatJoinTheTextBesideThem) {
               std::string::npos);
 }
 
+// What the front end accepts as a title, every comment of every language
+// carries; what it refuses gets a position and exit 2 (a SpecError).
+std::string yaml_quoted(const std::string& s) {
+    std::string out = "\"";
+    for (const char c : s) {
+        if (c == '"' || c == '\\') out += std::string("\\") + c;
+        else if (c == '\n') out += "\\n";
+        else if (c == '\t') out += "\\t";
+        else if (c == '\r') out += "\\r";
+        else out += c;
+    }
+    // Written as YAML escapes: yaml-cpp reads the raw NEL and separators as line breaks.
+    for (const auto& [raw, escape] : std::vector<std::pair<std::string, std::string>>{
+             {"\xC2\x85", "\\u0085"}, {"\xE2\x80\xA8", "\\u2028"}, {"\xE2\x80\xAE", "\\u202E"}})
+        for (std::size_t at; (at = out.find(raw)) != std::string::npos;) out.replace(at, raw.size(), escape);
+    return out + "\"";
+}
+
+const char* const one_dof = "name: t\ntitle: TITLE\ndofs: [x]\npoles:\n  - {gap: 1.0e-3 - x, area: 1.0e-4, turns: 100, label: LABEL}\n"
+                            "  - {gap: 1.0e-3 + x, area: 1.0e-4, turns: 100}\n";
+
+std::string with(std::string spec, const std::string& key, const std::string& value) {
+    return spec.replace(spec.find(key), key.size(), value);
+}
+
+TEST(TextEscape, TheFrontEndRefusesExactlyWhatSomeCommentCannotCarry) {
+    const std::vector<std::string> texts = {
+        "plain title", "quotes \" and ' inside", "a \\ inside", "ends in \\", "ends in \\ ", "a ?\?/ trigraph", "a ?? b",
+        "? ? apart", "closes */ it", "opens /* it", "// slashes", "50% <b>&amp;</b>", "`id` $(id)", "{{name}}", "日本語 🧲",
+        "a\xE2\x80\xAE" "b", "a\xC2\x85" "b", "a\xE2\x80\xA8" "b", "tab\there"};
+    const std::vector<std::pair<Language, Place>> comments = {
+        {Language::cxx, Place::line_comment}, {Language::cxx, Place::block_comment}, {Language::octave, Place::line_comment},
+        {Language::gmsh, Place::line_comment}, {Language::gmsh, Place::block_comment}, {Language::getdp, Place::line_comment},
+        {Language::getdp, Place::block_comment}, {Language::html, Place::html}};
+    int accepted = 0, refused = 0;
+    for (const auto& t : texts) {
+        for (const char* key : {"TITLE", "LABEL"}) {
+            const std::string spec = with(with(one_dof, key, yaml_quoted(t)), key[0] == 'T' ? "LABEL" : "TITLE", "plain");
+            bool front_end_accepts = true;
+            try {
+                (void)ambc::spec::read_spec_text(spec, "t.yaml");
+            } catch (const ambc::SpecError& e) {
+                front_end_accepts = false;
+                ASSERT_FALSE(e.diagnostics().empty());
+                EXPECT_GT(e.diagnostics().front().where.line, 0) << t;
+                EXPECT_GT(e.diagnostics().front().where.column, 0) << t;
+            }
+            bool every_comment_carries = true;
+            for (const auto& [language, place] : comments) {
+                try {
+                    (void)text::escape(language, place, t);
+                } catch (const text::UnsafeText&) {
+                    every_comment_carries = false;
+                }
+            }
+            EXPECT_EQ(front_end_accepts, every_comment_carries) << key << ": " << t;
+            (front_end_accepts ? accepted : refused) += 1;
+        }
+    }
+    EXPECT_EQ(accepted, 2 * 9);
+    EXPECT_EQ(refused, 2 * 10);
+}
+
 TEST(TextEscape, FileNamesAreShownInASafeFormAndInFullInTheJson) {
     EXPECT_EQ(text::shown_file_name("specs/radial8_fem.yaml"), "radial8_fem.yaml");
     EXPECT_EQ(text::shown_file_name("a+b-c.1.yaml"), "a+b-c.1.yaml");
