@@ -218,3 +218,10 @@ add_test(NAME hostile_cli
   COMMAND ${CMAKE_COMMAND} -DAMBC=$<TARGET_FILE:ambc> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DCXX=${CMAKE_CXX_COMPILER} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/hostile_check
           -P ${CMAKE_CURRENT_SOURCE_DIR}/hostile_check.cmake)
+
+# Issue 24: no user file lost, nothing left behind, bounded work.
+# compile and report --html remove and replace only what ambc wrote; SIGINT
+# while writing leaves no staging folder (tests/output_safety_check.cmake).
+add_test(NAME output_safety
+  COMMAND ${CMAKE_COMMAND} -DAMBC=$<TARGET_FILE:ambc> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/output_safety_check
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/output_safety_check.cmake)

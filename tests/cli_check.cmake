@@ -221,18 +221,8 @@ if(NOT kept STREQUAL now)
 endif()
 file(REMOVE ${tiny}/notes.txt)
 
-# Temporaries of runs that were killed are removed; a live process's are not
-# (pid 1 always runs; 4194305 is above the largest pid Linux gives).
-file(MAKE_DIRECTORY ${sets}/tiny.tmp.4194305 ${sets}/tiny.tmp.1)
-file(WRITE ${tiny}/tiny.hpp.tmp.4194305 "half")
-expect_run(0 ${AMBC} compile ${WORK_DIR}/tiny_bias.yaml -o ${sets})
-if(EXISTS ${sets}/tiny.tmp.4194305 OR EXISTS ${tiny}/tiny.hpp.tmp.4194305)
-  message(FATAL_ERROR "stale temporaries survived a compile")
-endif()
-if(NOT EXISTS ${sets}/tiny.tmp.1)
-  message(FATAL_ERROR "a compile removed the temporary of a live process")
-endif()
-file(REMOVE_RECURSE ${sets}/tiny.tmp.1)
+# What ambc may remove beside and inside the folder (killed runs' staging
+# folders, and only those) is tests/output_safety_check.cmake's.
 
 # Killed while writing (AMBC_TEST_CRASH_AT, a hook for this test only): before
 # the new set takes the old one's place, the old set is whole; after, the new

@@ -34,6 +34,7 @@
 #include "emit/text_report.hpp"
 #include "emit/gnuplot.hpp"
 #include "fem/fem_check.hpp"
+#include "interruption.hpp"
 #include "ir/diagnostics.hpp"
 #include "pipeline.hpp"
 #include "frontend/spec_reader.hpp"
@@ -176,6 +177,16 @@ std::string shown_path(const std::string& dir, const std::string& relative) {
 
 void require_directory_name(const std::string& dir, const std::string& option) {
     if (dir.empty()) throw UsageError(option + ": the directory name is empty");
+}
+
+// The files `ambc fem` writes into its folder, each with its fingerprint's style.
+const std::vector<std::pair<std::string, ambc::emit::Fingerprint>>& fem_outputs() {
+    static const std::vector<std::pair<std::string, ambc::emit::Fingerprint>> files = {
+        {"fem.json", ambc::emit::Fingerprint::json_member},
+        {"model.geo", ambc::emit::Fingerprint::line_comment},
+        {"model.pro", ambc::emit::Fingerprint::line_comment},
+        {"fem_forces.svg", ambc::emit::Fingerprint::markup_comment}};
+    return files;
 }
 
 std::string spec_name_of(const std::string& path) {
@@ -340,6 +351,21 @@ int run(CLI::App& app, int argc, char** argv) {
         return exit_ok;
     }
 
+    // Where the output goes is checked before the solving, which takes long:
+    // a wrong -o, or a file ambc may not replace, fails at once.
+    const auto fem_folder = [&] {
+        return fem_dir.empty() ? fs::path(actuators.front().name + "_fem") : fs::path(fem_dir);
+    };
+    if (compile->parsed()) ambc::emit::check_output_directory(output_dir);
+    if (html_given) {
+        ambc::emit::check_output_directory(html_dir);
+        ambc::emit::check_replaceable(fs::path(html_dir) / "index.html");
+    }
+    if (fem->parsed()) {
+        ambc::emit::check_output_directory(fem_folder());
+        for (const auto& [file, style] : fem_outputs()) ambc::emit::check_replaceable(fem_folder() / file);
+    }
+
     // Compile every spec before writing anything: one bad spec leaves no output.
     std::vector<ambc::Compilation> compilations;
     for (const auto& a : actuators) compilations.push_back(ambc::compile_actuator(a, progress));
@@ -348,16 +374,17 @@ int run(CLI::App& app, int argc, char** argv) {
         const auto& c = compilations.front();
         fem_options.convergence = !fem_no_convergence;
         const auto result = ambc::fem::run_fem_check(c, fem_options, progress);
-        const fs::path dir = fem_dir.empty() ? fs::path(c.model.actuator.name + "_fem") : fs::path(fem_dir);
-        fs::create_directories(dir);
-        ambc::emit::write_file_atomically(dir / "fem.json", ambc::fem::fem_json(result).dump(2) + "\n");
+        const fs::path dir = fem_folder();
+        const auto write = [&](const std::string& file, const std::string& text) {
+            for (const auto& [name, style] : fem_outputs())
+                if (name == file) ambc::emit::write_owned_file(dir / file, text, style);
+        };
+        write("fem.json", ambc::fem::fem_json(result).dump(2) + "\n");
         if (!result.points.empty()) {
             const auto& nominal_point = result.points.front().point;
-            ambc::emit::write_file_atomically(dir / "model.geo",
-                                              ambc::fem::geo_file(result.section, nominal_point, ambc::fem::MeshOptions{fem_options.mesh}));
-            ambc::emit::write_file_atomically(dir / "model.pro",
-                                              ambc::fem::pro_file(result.section, nominal_point, result.iron.relative));
-            ambc::emit::write_file_atomically(dir / "fem_forces.svg", ambc::emit::plot_svg(ambc::fem::fem_plot(result)) + "\n");
+            write("model.geo", ambc::fem::geo_file(result.section, nominal_point, ambc::fem::MeshOptions{fem_options.mesh}));
+            write("model.pro", ambc::fem::pro_file(result.section, nominal_point, result.iron.relative));
+            write("fem_forces.svg", ambc::emit::plot_svg(ambc::fem::fem_plot(result)) + "\n");
         }
         out.write(ambc::fem::fem_table(result));
         out.finish();  // the table before the note on stderr, which would otherwise land inside it on a terminal
@@ -369,7 +396,7 @@ int run(CLI::App& app, int argc, char** argv) {
         const auto report_json = ambc::report_json(c);
         if (html_given) {
             const fs::path page = fs::path(html_dir) / "index.html";
-            ambc::emit::write_file_atomically(page, ambc::emit::html_report(report_json));
+            ambc::emit::write_owned_file(page, ambc::emit::html_report(report_json), ambc::emit::Fingerprint::markup_comment);
             if (verbosity != Verbosity::quiet) std::fprintf(stderr, "wrote %s\n", page.lexically_normal().c_str());
         }
         if (as_json) out.write(report_json.dump(2) + "\n");
@@ -393,6 +420,9 @@ int run(CLI::App& app, int argc, char** argv) {
         for (const auto& gone : r.removed)
             std::fprintf(stderr, "ambc: warning: removed %s, which %s no longer produces\n",
                          shown_path(output_dir, name + "/" + gone).c_str(), compilations[s].model.actuator.spec_file.c_str());
+        for (const auto& kept : r.kept)
+            std::fprintf(stderr, "ambc: warning: left %s, a staging folder of ambc's, where it is: it holds something ambc "
+                         "did not write\n", kept.lexically_normal().c_str());
     }
     if (verbosity != Verbosity::quiet) {
         std::size_t next = 0;
@@ -417,6 +447,8 @@ int run(CLI::App& app, int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    // Before any thread starts (interruption.hpp): Ctrl-C and kill leave no temporaries.
+    ambc::interruption::install();
     CLI::App app{"ambc: compiles an active magnetic bearing actuator spec into a fixed-size C++ force model"};
     try {
         return run(app, argc, argv);
