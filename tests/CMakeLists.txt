@@ -225,3 +225,8 @@ add_test(NAME hostile_cli
 add_test(NAME output_safety
   COMMAND ${CMAKE_COMMAND} -DAMBC=$<TARGET_FILE:ambc> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/output_safety_check
           -P ${CMAKE_CURRENT_SOURCE_DIR}/output_safety_check.cmake)
+# ambc fem's options, output folder, geometry bounds, and gmsh runs that fail,
+# hang or are interrupted, with a fake gmsh (tests/fem_cli_check.cmake).
+add_test(NAME fem_cli
+  COMMAND ${CMAKE_COMMAND} -DAMBC=$<TARGET_FILE:ambc> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/fem_cli_check
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/fem_cli_check.cmake)

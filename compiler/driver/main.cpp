@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
@@ -179,6 +180,25 @@ void require_directory_name(const std::string& dir, const std::string& option) {
     if (dir.empty()) throw UsageError(option + ": the directory name is empty");
 }
 
+// CLI::Range lets NaN through (every comparison with it is false): a number
+// must be finite and in [lo, hi].
+CLI::Validator finite_in(double lo, double hi) {
+    return CLI::Validator(
+        [lo, hi](std::string& text) -> std::string {
+            double value = 0;
+            std::size_t used = 0;
+            try {
+                value = std::stod(text, &used);
+            } catch (const std::exception&) {
+                used = 0;
+            }
+            if (used == 0 || used != text.size() || !std::isfinite(value) || value < lo || value > hi)
+                return fmt::format("{} is not a number from {:g} to {:g}", text, lo, hi);
+            return std::string();
+        },
+        fmt::format("NUMBER in [{:g} - {:g}]", lo, hi));
+}
+
 // The files `ambc fem` writes into its folder, each with its fingerprint's style.
 const std::vector<std::pair<std::string, ambc::emit::Fingerprint>>& fem_outputs() {
     static const std::vector<std::pair<std::string, ambc::emit::Fingerprint>> files = {
@@ -279,13 +299,17 @@ int run(CLI::App& app, int argc, char** argv) {
     auto* fem = app.add_subcommand("fem", "Check the circuit model against a 2-D finite-element solution of the spec's geometry "
                                           "(gmsh and GetDP)");
     fem->add_option("spec", specs, "actuator spec (YAML) with a geometry: block")->required()->expected(1);
-    fem->add_option("-o,--output", fem_dir, "write fem.json, fem_forces.svg and the nominal model's .geo/.pro to DIR "
-                                            "(default: <name>_fem)");
+    auto* fem_output = fem->add_option("-o,--output", fem_dir,
+                                       "write fem.json, fem_forces.svg and the nominal model's .geo/.pro to DIR "
+                                       "(default: <name>_fem); a file there of those names that ambc did not write is refused");
     fem->add_option("--mesh", fem_options.mesh, "element size in the air gap, in units of the gap (default 0.25)")
-        ->check(CLI::Range(0.01, 2.0));
+        ->check(finite_in(0.01, 2.0));
     fem->add_option("--displacement", fem_options.displacement, "rotor displacement of the displaced points, in units of the gap "
                                                                 "(default 0.1)")
-        ->check(CLI::Range(0.001, 0.2));
+        ->check(finite_in(0.001, 0.2));
+    fem->add_option("--time-limit", fem_options.time_limit, "seconds one gmsh or GetDP run may take before it is stopped "
+                                                            "(default 600)")
+        ->check(finite_in(1, 86400));
     fem->add_option("-j,--jobs", fem_options.parallel, "solver processes at once (default 2)")->check(CLI::Range(1, 64));
     fem->add_flag("--small", fem_options.small, "three operating points only (nominal bias, control, displaced)");
     fem->add_flag("--no-convergence", fem_no_convergence, "skip the solve at half the mesh size");
@@ -324,6 +348,7 @@ int run(CLI::App& app, int argc, char** argv) {
     const Verbosity verbosity = quiet ? Verbosity::quiet : verbose ? Verbosity::verbose : Verbosity::normal;
     if (compile->parsed() || outputs->parsed()) require_directory_name(output_dir, "-o");
     if (html_given) require_directory_name(html_dir, "--html");
+    if (fem->parsed() && fem_output->count() > 0) require_directory_name(fem_dir, "-o");
 
     std::optional<StderrProgress> shown;
     if (verbosity != Verbosity::quiet) shown.emplace(verbosity == Verbosity::verbose, std::chrono::seconds(1));

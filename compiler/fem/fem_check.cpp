@@ -290,7 +290,7 @@ FemCheck run_fem_check(const Compilation& compilation, const FemOptions& options
     const solve::NominalModel& nominal = compilation.nominal;
     const ir::Actuator& actuator = model.actuator;
     if (!actuator.geometry)
-        throw SpecError(SourceLocation{actuator.spec_file, 0, 0},
+        throw SpecError(actuator.where,
                         "`ambc fem` needs a `geometry:` block (rotor_radius, pole_width, slot_depth, back_iron, stack_length)");
     FemCheck check;
     check.spec = actuator.spec_basename;
@@ -392,7 +392,8 @@ FemCheck run_fem_check(const Compilation& compilation, const FemOptions& options
     std::vector<Solution> solutions;
     {
         ProgressStage stage(progress, check.spec, fmt::format("solving {} operating points with gmsh and GetDP", fe_points.size()));
-        solutions = solve_points(section, fe_points, mesh, check.iron.relative, work.path(), options.parallel, progress);
+        solutions = solve_points(section, fe_points, mesh, check.iron.relative, work.path(), options.parallel, progress,
+                                 options.time_limit);
     }
     double solve_seconds = 0;
     for (std::size_t k = 0; k < solutions.size(); ++k) {
@@ -450,7 +451,7 @@ FemCheck run_fem_check(const Compilation& compilation, const FemOptions& options
         Solution s;
         {
             ProgressStage stage(progress, check.spec, "solving one point again at half the mesh size");
-            s = solve_point(section, fe_points[k], fine, check.iron.relative, work.path() / "convergence");
+            s = solve_point(section, fe_points[k], fine, check.iron.relative, work.path() / "convergence", options.time_limit);
         }
         const auto& coarse = check.points[k].fe;
         check.convergence_point = fe_points[k].label;

@@ -34,6 +34,7 @@ struct FemOptions {
     bool convergence = true;     // solve one point again at half the mesh size
     bool fit = true;             // fit fringing (and iron, for an ideal-iron spec) to the FE forces
     unsigned parallel = 2;       // solver processes at once
+    double time_limit = default_tool_time_limit;  // seconds one gmsh or GetDP run may take (solver_process.hpp)
     // Overrides the iron's relative permeability (tests: near-ideal iron).
     std::optional<double> relative_permeability;
 };

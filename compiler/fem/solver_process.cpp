@@ -1,12 +1,14 @@
 #include "fem/solver_process.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -37,9 +39,9 @@ std::string tail_of(const fs::path& file, std::size_t lines) {
     return out;
 }
 
-std::string read_text(const fs::path& file) {
+std::string read_text(const fs::path& file, const std::string& at) {
     std::ifstream in(file);
-    if (!in) throw std::runtime_error("GetDP wrote no " + file.filename().string() + " in " + file.parent_path().string());
+    if (!in) throw std::runtime_error("GetDP wrote no " + file.filename().string() + " at " + at);
     std::ostringstream s;
     s << in.rdbuf();
     return s.str();
@@ -85,7 +87,45 @@ void count_mesh(const fs::path& msh, std::size_t& nodes, std::size_t& triangles)
 
 }  // namespace
 
-void run_tool(const std::vector<std::string>& argv, const fs::path& dir, const std::string& log) {
+namespace {
+
+// The environment of a child: ambc's, with every temporary directory a
+// library might use pointed at `dir`. GetDP is linked with Open MPI, whose
+// start-up makes a session directory <TMPDIR>/ompi.<host>.<uid>/jf.<n> and
+// leaves it behind on every run: inside `dir` it goes with ambc's folder.
+std::vector<std::string> child_environment(const fs::path& dir) {
+    const std::vector<std::string> overridden = {"TMPDIR", "TMP", "TEMP", "OMPI_MCA_orte_tmpdir_base"};
+    std::vector<std::string> env;
+    for (char** e = environ; *e != nullptr; ++e) {
+        const std::string entry(*e);
+        const std::string name = entry.substr(0, entry.find('='));
+        if (std::find(overridden.begin(), overridden.end(), name) == overridden.end()) env.push_back(entry);
+    }
+    for (const auto& name : overridden) env.push_back(name + "=" + dir.string());
+    return env;
+}
+
+// Blocks until `pid` has exited, without reaping it (it stays a zombie, so
+// neither its pid nor its process group id can be reused meanwhile).
+void wait_exited(pid_t pid) {
+    siginfo_t info{};
+    while (::waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOWAIT) != 0 && errno == EINTR) {
+    }
+}
+
+// True once `pid` has exited (not reaped).
+bool has_exited(pid_t pid) {
+    siginfo_t info{};
+    info.si_pid = 0;
+    while (::waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOWAIT | WNOHANG) != 0)
+        if (errno != EINTR) return true;  // ECHILD: gone already
+    return info.si_pid == pid;
+}
+
+}  // namespace
+
+void run_tool(const std::vector<std::string>& argv, const fs::path& dir, const std::string& log, const std::string& what,
+              double time_limit) {
     const fs::path log_path = dir / (log + ".log");
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
@@ -93,20 +133,71 @@ void run_tool(const std::vector<std::string>& argv, const fs::path& dir, const s
     posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
     posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    // Its own process group, so that it and whatever it starts end together;
+    // no signal blocked or ignored (ambc blocks the ones it waits for).
+    posix_spawnattr_t attributes;
+    posix_spawnattr_init(&attributes);
+    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+    posix_spawnattr_setpgroup(&attributes, 0);
+    sigset_t none, defaults;
+    sigemptyset(&none);
+    posix_spawnattr_setsigmask(&attributes, &none);
+    sigemptyset(&defaults);
+    for (int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE}) sigaddset(&defaults, s);
+    posix_spawnattr_setsigdefault(&attributes, &defaults);
     std::vector<char*> args;
     for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
+    const std::vector<std::string> env_text = child_environment(dir);
+    std::vector<char*> env;
+    for (const auto& e : env_text) env.push_back(const_cast<char*>(e.c_str()));
+    env.push_back(nullptr);
     pid_t pid = 0;
-    const int spawned = posix_spawnp(&pid, argv[0].c_str(), &actions, nullptr, args.data(), environ);
+    std::unique_ptr<interruption::Cleanup> on_signal;
+    int spawned = 0;
+    {
+        // Spawned and registered as one step: an interruption sees either
+        // no child or one it will end.
+        auto lock = interruption::hold();
+        spawned = posix_spawnp(&pid, argv[0].c_str(), &actions, &attributes, args.data(), env.data());
+        if (spawned == 0)
+            on_signal = std::make_unique<interruption::Cleanup>([pid] {
+                ::kill(-pid, SIGKILL);
+                wait_exited(pid);
+            });
+    }
     posix_spawn_file_actions_destroy(&actions);
+    posix_spawnattr_destroy(&attributes);
     if (spawned == ENOENT)
         throw std::runtime_error(fmt::format("{} is not installed (not found on PATH); `ambc fem` needs gmsh and getdp "
                                              "(Debian packages gmsh and getdp, scripts/install-deps.sh)",
                                              argv[0]));
     if (spawned != 0) throw std::runtime_error(fmt::format("cannot run {}: {}", argv[0], std::strerror(spawned)));
+    // Polled, from every millisecond up to every 50: a run takes a second or more.
+    const auto started = std::chrono::steady_clock::now();
+    bool timed_out = false;
+    for (auto pause = std::chrono::milliseconds(1); !has_exited(pid);
+         pause = std::min(pause * 2, std::chrono::milliseconds(50))) {
+        if (std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() > time_limit) {
+            ::kill(-pid, SIGKILL);
+            wait_exited(pid);
+            timed_out = true;
+            break;
+        }
+        std::this_thread::sleep_for(pause);
+    }
+    // The group's leader has exited: whatever it left in its group goes too,
+    // then the child is dropped from the cleanups before it is reaped (after
+    // which its pid may name another process).
+    ::kill(-pid, SIGKILL);
+    on_signal.reset();
     int status = 0;
     while (::waitpid(pid, &status, 0) < 0)
         if (errno != EINTR) throw std::runtime_error(fmt::format("waiting for {}: {}", argv[0], std::strerror(errno)));
+    if (timed_out)
+        throw std::runtime_error(fmt::format("{} ran longer than its time limit of {:g} s while {} and was stopped "
+                                             "(`ambc fem --time-limit` sets the limit; a coarser --mesh takes less time)",
+                                             argv[0], time_limit, what));
     const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
     // gmsh exits 0 after some errors (an Error() in the .geo prints and goes on): its log says so.
     bool logged_error = false;
@@ -119,36 +210,38 @@ void run_tool(const std::vector<std::string>& argv, const fs::path& dir, const s
         const std::string how = WIFEXITED(status)   ? fmt::format("exit status {}", WEXITSTATUS(status))
                                 : WIFSIGNALED(status) ? fmt::format("signal {}", WTERMSIG(status))
                                                       : std::string("an unknown status");
-        throw std::runtime_error(fmt::format("{} failed ({}{}) in {}; the end of its output:{}", argv[0], how,
-                                             ok ? ", with errors in its log" : "", dir.string(),
-                                             tail_of(log_path, 12)));
+        // (not the folder: it is a temporary, gone by the time this is read)
+        throw std::runtime_error(fmt::format("{} failed ({}{}) while {}; the end of its output:{}", argv[0], how,
+                                             ok ? ", with errors in its log" : "", what, tail_of(log_path, 12)));
     }
 }
 
 Solution solve_point(const CrossSection& section, const OperatingPoint& point, const MeshOptions& mesh,
-                     double relative_permeability, const fs::path& dir) {
+                     double relative_permeability, const fs::path& dir, double time_limit) {
     const auto start = std::chrono::steady_clock::now();
     fs::create_directories(dir);
     std::ofstream(dir / "model.geo") << geo_file(section, point, mesh);
     std::ofstream(dir / "model.pro") << pro_file(section, point, relative_permeability);
     // GetDP 3.2 reads meshes of format 2.2, not gmsh 4.8's default 4.1.
-    run_tool({"gmsh", "-2", "-format", "msh22", "-v", "4", "model.geo", "-o", "model.msh"}, dir, "gmsh");
+    const std::string at = fmt::format("operating point '{}'", point.label);
+    run_tool({"gmsh", "-2", "-format", "msh22", "-v", "4", "model.geo", "-o", "model.msh"}, dir, "gmsh", "meshing " + at,
+             time_limit);
     run_tool({"getdp", "model.pro", "-msh", "model.msh", "-solve", "Magnetostatics", "-pos", "Results", "-v", "3"}, dir,
-             "getdp");
+             "getdp", "solving " + at, time_limit);
     Solution s;
-    const auto globals = table_rows(read_text(dir / "force.txt"), 1);
-    if (globals.size() != 3) throw std::runtime_error("GetDP's force.txt in " + dir.string() + " has not 3 lines");
+    const auto globals = table_rows(read_text(dir / "force.txt", at), 1);
+    if (globals.size() != 3) throw std::runtime_error("GetDP's force.txt at " + at + " has not 3 lines");
     s.force_x = globals[0][0];
     s.force_y = globals[1][0];
     s.energy = globals[2][0];
     // az at the + edge, az at the - edge, then B (3 components), per pole.
-    const std::string text = read_text(dir / "poles.txt");
+    const std::string text = read_text(dir / "poles.txt", at);
     std::istringstream in(text);
     std::vector<std::string> lines;
     for (std::string line; std::getline(in, line);)
         if (line.find_first_not_of(" \t\r") != std::string::npos) lines.push_back(line);
     const std::size_t n = section.pole_angles.size();
-    if (lines.size() != 3 * n) throw std::runtime_error("GetDP's poles.txt in " + dir.string() + " has not 3 lines per pole");
+    if (lines.size() != 3 * n) throw std::runtime_error("GetDP's poles.txt at " + at + " has not 3 lines per pole");
     for (std::size_t k = 0; k < n; ++k) {
         const double plus = table_rows(lines[3 * k], 1)[0][0];
         const double minus = table_rows(lines[3 * k + 1], 1)[0][0];
@@ -167,7 +260,7 @@ Solution solve_point(const CrossSection& section, const OperatingPoint& point, c
 
 std::vector<Solution> solve_points(const CrossSection& section, const std::vector<OperatingPoint>& points,
                                    const MeshOptions& mesh, double relative_permeability, const fs::path& dir,
-                                   unsigned parallel, Progress* progress) {
+                                   unsigned parallel, Progress* progress, double time_limit) {
     std::vector<Solution> solutions(points.size());
     std::vector<std::exception_ptr> failures(points.size());
     std::atomic<std::size_t> next{0}, done{0};
@@ -175,7 +268,8 @@ std::vector<Solution> solve_points(const CrossSection& section, const std::vecto
     const auto work = [&] {
         for (std::size_t k; (k = next++) < points.size();) {
             try {
-                solutions[k] = solve_point(section, points[k], mesh, relative_permeability, dir / fmt::format("point{}", k + 1));
+                solutions[k] = solve_point(section, points[k], mesh, relative_permeability, dir / fmt::format("point{}", k + 1),
+                                           time_limit);
             } catch (...) {
                 failures[k] = std::current_exception();
                 next = points.size();  // no new work after a failure
@@ -196,14 +290,22 @@ std::vector<Solution> solve_points(const CrossSection& section, const std::vecto
 
 TemporaryFolder::TemporaryFolder() {
     std::string pattern = (fs::temp_directory_path() / "ambc-fem-XXXXXX").string();
+    // Made and registered as one step. Cleanups run latest first, and the
+    // children's are registered after this one: they end before their folder goes.
+    auto lock = interruption::hold();
     if (::mkdtemp(pattern.data()) == nullptr)
         throw std::runtime_error(fmt::format("cannot create a temporary folder {}: {}", pattern, std::strerror(errno)));
     path_ = pattern;
+    on_signal_ = std::make_unique<interruption::Cleanup>([path = path_] {
+        std::error_code ignored;
+        fs::remove_all(path, ignored);
+    });
 }
 
 TemporaryFolder::~TemporaryFolder() {
     std::error_code ignored;
     fs::remove_all(path_, ignored);
+    on_signal_.reset();
 }
 
 }  // namespace ambc::fem

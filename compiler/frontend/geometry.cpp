@@ -120,6 +120,60 @@ void SpecReader::read_geometry(const Field& field) {
             return;
         }
     }
+    // What `ambc fem` meshes must be meshable in bounded time. Far from the
+    // gap its elements are a sixth of the smallest of these lengths, over air
+    // out to 1.15 times the stator's outer radius; in the gap they are a
+    // fraction of g0 all round the bore. So the element count grows as the
+    // square of (outer radius / smallest length) and as (bore / g0): bounded
+    // here, a tooth of 1e-9 m or a slot of 1e9 m is an error at its value
+    // instead of a gmsh that fails or never ends. radial8_fem: 4.3 and 41.
+    {
+        const auto where_of = [&](const char* key) {
+            const Field* f = fields.find(key);
+            return f ? location(*f) : where;
+        };
+        const double slot = *real_value(g.slot_depth), back = *real_value(g.back_iron);
+        const double journal = g.shaft_radius ? rotor - *real_value(*g.shaft_radius) : rotor;
+        const double outer = bore + slot + back;
+        struct Length {
+            const char* name;
+            double value;
+            SourceLocation where;
+        };
+        const std::vector<Length> lengths = {
+            {"pole_width", width, g.pole_width_where},
+            {"slot_depth", slot, where_of("slot_depth")},
+            {"back_iron", back, where_of("back_iron")},
+            {g.shaft_radius ? "the journal (rotor_radius - shaft_radius)" : "rotor_radius", journal,
+             where_of(g.shaft_radius ? "shaft_radius" : "rotor_radius")}};
+        const auto smallest = std::min_element(lengths.begin(), lengths.end(),
+                                               [](const Length& a, const Length& b) { return a.value < b.value; });
+        constexpr double span_limit = 50, gap_limit = 1000;
+        if (outer > span_limit * smallest->value) {
+            // Blame the length farthest from the bore's scale: a huge slot or
+            // back iron, or else the tiny one.
+            const Length* large = slot >= back ? &lengths[1] : &lengths[2];
+            if (large->value / bore > bore / smallest->value)
+                error(large->where,
+                      fmt::format("geometry: {} of {} m makes the cross-section {} m in outer radius, more than {:g} times "
+                                  "its smallest length ({}, {} m): a finite-element mesh of it would not end",
+                                  large->name, format_g(large->value), format_g(outer), span_limit, smallest->name,
+                                  format_g(smallest->value)));
+            else
+                error(smallest->where,
+                      fmt::format("geometry: {} of {} m is less than 1/{:g} of the cross-section's outer radius ({} m): a "
+                                  "finite-element mesh fine enough for it all over the section would not end",
+                                  smallest->name, format_g(smallest->value), span_limit, format_g(outer)));
+            return;
+        }
+        if (bore > gap_limit * *gap0) {
+            error(where_of("rotor_radius"),
+                  fmt::format("geometry: the bore radius ({} m) is more than {:g} times the air gap g0 ({} m): a "
+                              "finite-element mesh that resolves the gap all round the bore would not end",
+                              format_g(bore), gap_limit, format_g(*gap0)));
+            return;
+        }
+    }
     // The circuit model's pole area and the cross-section's should be one.
     const double face = width * *real_value(g.stack_length);
     for (const auto& pole : actuator_.poles) {

@@ -20,6 +20,7 @@ namespace ambc::spec::detail {
 void SpecReader::read_spec(const YAML::Node& root) {
     const Fields top = read_fields(root, "spec", top_level_keys);
     const SourceLocation root_where = location(root);
+    actuator_.where = root_where;
     require(top, "name", "spec", root_where);
     require(top, "dofs", "spec", root_where);
     require(top, "poles", "spec", root_where);

@@ -140,6 +140,7 @@ struct Actuator {
     std::string title;        // one line of description, may be empty
     std::string spec_file;    // the file name as given on the command line (for messages only)
     std::string spec_basename;  // file name without directories: printed in generated headers
+    SourceLocation where;     // the spec's top-level map (its first key): where a missing key is reported
     std::vector<Parameter> parameters;
     std::vector<Dof> dofs;
     std::vector<Pole> poles;

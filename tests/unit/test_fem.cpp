@@ -3,7 +3,11 @@
 // against physics where it is not.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 
 #include "fem/fem_check.hpp"
@@ -39,17 +43,34 @@ protected:
         options.small = true;
         options.convergence = false;
         options.relative_permeability = 1e5;  // near-ideal iron: the circuit's own assumption
+        // A TMPDIR of its own, to see what gmsh and GetDP leave there (issue
+        // 24: GetDP's Open MPI left ompi.<host>.<uid>/jf.<n> on every run).
+        const std::filesystem::path tmp = std::filesystem::temp_directory_path() / ("ambc_fem_tmpdir_" + std::to_string(::getpid()));
+        std::filesystem::create_directories(tmp);
+        const char* before = std::getenv("TMPDIR");
+        const std::string kept = before ? before : "";
+        ::setenv("TMPDIR", tmp.c_str(), 1);
         check_ = new fem::FemCheck(fem::run_fem_check(*compilation_, options));
+        if (before) ::setenv("TMPDIR", kept.c_str(), 1);
+        else ::unsetenv("TMPDIR");
+        left_in_tmpdir_ = new std::string;
+        for (const auto& entry : std::filesystem::recursive_directory_iterator(tmp)) *left_in_tmpdir_ += entry.path().string() + " ";
+        std::filesystem::remove_all(tmp);
     }
     static void TearDownTestSuite() {
         delete check_;
         delete compilation_;
+        delete left_in_tmpdir_;
     }
     static Compilation* compilation_;
     static fem::FemCheck* check_;
+    static std::string* left_in_tmpdir_;
 };
 Compilation* FemCheckTest::compilation_ = nullptr;
 fem::FemCheck* FemCheckTest::check_ = nullptr;
+std::string* FemCheckTest::left_in_tmpdir_ = nullptr;
+
+TEST_F(FemCheckTest, LeavesNothingInTheTemporaryDirectory) { EXPECT_EQ(*left_in_tmpdir_, ""); }
 
 TEST_F(FemCheckTest, PointsAreTheSmallSet) {
     ASSERT_EQ(check_->points.size(), 3u);
