@@ -80,7 +80,63 @@ void SpecReader::read_inverse(const Field& field) {
         error(location(*fields.find("flux_limited")), "'flux_limited' needs iron: saturation (B_sat)");
         ok = false;
     }
+    if (ok) ok = table_fits(inverse, fields);
     if (ok) actuator_.power_optimal = std::move(inverse);
+}
+
+// The tables a power-optimal inverse asks for, bounded before anything is
+// solved: every node costs a KKT solve and about 5 kB while the table is
+// built, and its values are written out twice (base-header and coil
+// currents) as about 24 characters each. 3600 angles x 10000 magnitudes,
+// inside each key's own range, would take 36 million nodes (std::bad_alloc);
+// 3600 x 100 took 2 GB and wrote a 576 MB header. Docs: docs/spec.md, inverse.
+bool SpecReader::table_fits(const ir::PowerOptimalInverse& inverse, const Fields& fields) {
+    const std::size_t dofs = actuator_.dofs.size();
+    if (dofs == 0 || dofs > 2) return true;  // no layout for more (solve/ says so)
+    const std::size_t sets = std::max<std::size_t>(1, actuator_.coils.sets.empty() ? actuator_.poles.size()
+                                                                                    : actuator_.coils.sets.size());
+    const std::size_t lanes = sets + (sets & 1);  // ambc::padded_lane_count: an upper bound for both tables
+    const auto angles = static_cast<std::size_t>(inverse.angles), magnitudes = static_cast<std::size_t>(inverse.magnitudes);
+    const std::size_t nodes = dofs == 2 ? angles * magnitudes : 2 * magnitudes - 1;
+    const std::size_t vectors = dofs == 2 ? 4 : 2;  // value and scaled derivatives per node (power_optimal_table.hpp)
+    std::size_t values = nodes * vectors * 2 * lanes;
+    std::size_t flux_nodes = 0;
+    if (inverse.flux_limited) {
+        const auto flux_magnitudes = static_cast<std::size_t>(inverse.flux_limited_magnitudes.value_or(dofs == 1 ? 64 : 24));
+        flux_nodes = dofs == 2 ? static_cast<std::size_t>(inverse.flux_limited_angles) * flux_magnitudes : 2 * flux_magnitudes;
+        values += flux_nodes * 2 * lanes;
+    }
+    const auto where_of = [&](std::initializer_list<const char*> keys) {
+        for (const char* key : keys)
+            if (const Field* f = fields.find(key)) return location(*f);
+        return inverse.where;
+    };
+    if (nodes > ir::max_table_nodes) {
+        error(where_of({"magnitudes", "angles"}),
+              fmt::format("the power-optimal table would have {} nodes ({}), more than the {} ambc tabulates: lower "
+                          "'angles' or 'magnitudes'",
+                          nodes, dofs == 2 ? fmt::format("{} angles x {} magnitudes", angles, magnitudes)
+                                           : fmt::format("2 x {} magnitudes - 1", magnitudes),
+                          ir::max_table_nodes));
+        return false;
+    }
+    if (flux_nodes > ir::max_table_nodes) {
+        error(where_of({"flux_limited_magnitudes", "flux_limited_angles", "flux_limited"}),
+              fmt::format("the flux-limited table would start from {} nodes, more than the {} ambc tabulates: lower "
+                          "'flux_limited_angles' or 'flux_limited_magnitudes'",
+                          flux_nodes, ir::max_table_nodes));
+        return false;
+    }
+    const double bytes = static_cast<double>(values) * ir::table_bytes_per_value;
+    if (bytes > static_cast<double>(ir::max_table_header_bytes)) {
+        error(where_of({"magnitudes", "angles", "flux_limited_magnitudes", "flux_limited_angles"}),
+              fmt::format("the power-optimal header would hold {} table values (about {:.3g} MB), more than the {} MB a "
+                          "header may have: lower 'angles' or 'magnitudes'{}",
+                          values, bytes / 1e6, ir::max_table_header_bytes / 1000000,
+                          inverse.flux_limited ? " (or the flux-limited table's)" : ""));
+        return false;
+    }
+    return true;
 }
 
 bool SpecReader::read_bias(const Field& field, ir::PowerOptimalInverse& inverse) {

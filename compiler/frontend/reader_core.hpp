@@ -283,6 +283,7 @@ private:
     void read_inverse(const Field& field);
     bool read_bias(const Field& field, ir::PowerOptimalInverse& inverse);
     bool read_weights(const Field& field, ir::PowerOptimalInverse& inverse);
+    bool table_fits(const ir::PowerOptimalInverse& inverse, const Fields& fields);
 
     // ---- electrical.cpp: amplifier, operating point, eddy currents, plant,
     // sensor and controller (ir/control.hpp)

@@ -13,6 +13,7 @@
 
 #include <ginac/ginac.h>
 
+#include <cstddef>
 #include <optional>
 #include <vector>
 
@@ -30,6 +31,14 @@ enum class BiasScheme {
     // checks that the spec has the linearization (iron.saturation).
     linearization,
 };
+
+// Bounds on the tables (docs/spec.md): nodes per table, and the size of the
+// header that holds them, estimated at table_bytes_per_value characters per
+// value (radial8_power's: 23.3), checked by the reader before solving and
+// again once the flux-limited table's refinement has set its size.
+inline constexpr std::size_t max_table_nodes = 100000;
+inline constexpr std::size_t max_table_header_bytes = 32000000;
+inline constexpr double table_bytes_per_value = 24;
 
 struct PowerOptimalInverse {
     BiasScheme scheme = BiasScheme::nsns;

@@ -289,6 +289,20 @@ PowerOptimalSolution solve_power_optimal(const model::MagneticModel& model, cons
             out.flux_limited = build_flux_limited_table(out.problem, flux, spec.flux_limited_angles,
                                                         spec.flux_limited_magnitudes.value_or(k == 1 ? 64 : 24),
                                                         flux_force_bound);
+        // The reader bounded the tables asked for (ir/inverse.hpp); the
+        // flux-limited one's refinement may have added directions since.
+        if (out.flux_limited) {
+            const auto sets = static_cast<double>(out.problem.set_count());
+            const double lanes = static_cast<double>(ambc::padded_lane_count(static_cast<std::size_t>(out.problem.set_count())));
+            const double values = 2 * lanes / sets *
+                                  static_cast<double>(out.table.values.size() + out.flux_limited->values.size());
+            if (values * ir::table_bytes_per_value > static_cast<double>(ir::max_table_header_bytes))
+                throw PowerOptimalError(fmt::format(
+                    "the flux-limited table, refined to {} directions, makes the power-optimal header about {:.3g} MB, "
+                    "more than the {} MB a header may have: lower 'flux_limited_magnitudes' or 'magnitudes'",
+                    out.flux_limited->capacity.size(), values * ir::table_bytes_per_value / 1e6,
+                    ir::max_table_header_bytes / 1000000));
+        }
         if (flux.saturation > 0) {
             for (std::size_t d = 0; d < directions.size(); ++d) {
                 DirectionalSaturation sat;
