@@ -230,3 +230,8 @@ add_test(NAME output_safety
 add_test(NAME fem_cli
   COMMAND ${CMAKE_COMMAND} -DAMBC=$<TARGET_FILE:ambc> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/fem_cli_check
           -P ${CMAKE_CURRENT_SOURCE_DIR}/fem_cli_check.cmake)
+# A power-optimal table that reaches B_sat warns at compile, and the text
+# report has a power-optimal section (tests/power_warning_check.cmake).
+add_test(NAME power_optimal_warning
+  COMMAND ${CMAKE_COMMAND} -DAMBC=$<TARGET_FILE:ambc> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/power_warning_check
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/power_warning_check.cmake)

@@ -394,6 +394,12 @@ int run(CLI::App& app, int argc, char** argv) {
     // Compile every spec before writing anything: one bad spec leaves no output.
     std::vector<ambc::Compilation> compilations;
     for (const auto& a : actuators) compilations.push_back(ambc::compile_actuator(a, progress));
+    // What solving found that a designer must hear (file:line:col: warning: ...).
+    if (compile->parsed() || report->parsed())
+        for (const auto& c : compilations)
+            if (c.power_optimal)
+                for (const auto& warning : ambc::emit::power_optimal_warnings(c.model, *c.power_optimal))
+                    std::cerr << warning.str() << "\n";
 
     if (fem->parsed()) {
         const auto& c = compilations.front();
@@ -428,6 +434,7 @@ int run(CLI::App& app, int argc, char** argv) {
         else if (!html_given)
             out.write(ambc::emit::text_report(c.model, c.nominal) +
                       (c.linearization ? ambc::emit::linearization_text(c.model, *c.linearization) : std::string()) +
+                      (c.power_optimal ? ambc::emit::power_optimal_text(c.model, *c.power_optimal) : std::string()) +
                       (c.electrical ? ambc::emit::dynamics_text(c.model, *c.electrical) : std::string()));
         out.finish();
         return exit_ok;
