@@ -65,10 +65,24 @@ add_custom_command(
 
 configure_file(compiler/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated_include/ambc_version.hpp @ONLY)
 
+# The names the runtime declares in namespace ambc, which no spec may take as
+# its name: found by the compiler in the runtime headers at build time, so
+# that the list cannot drift from them (cmake/runtime_names.cmake).
+file(GLOB AMBC_RUNTIME_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/include/ambc/*.hpp)
+set(AMBC_RUNTIME_NAMES ${CMAKE_CURRENT_BINARY_DIR}/generated_include/runtime_names.inc)
+add_custom_command(
+  OUTPUT ${AMBC_RUNTIME_NAMES}
+  COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DCXX_ID=${CMAKE_CXX_COMPILER_ID}
+          -DINCLUDE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/runtime/include -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/runtime_names
+          -DOUT=${AMBC_RUNTIME_NAMES} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/runtime_names.cmake
+  DEPENDS ${AMBC_RUNTIME_HEADERS} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/runtime_names.cmake
+  COMMENT "Listing the names the runtime declares (spec names it refuses)"
+  VERBATIM)
+
 file(GLOB_RECURSE AMBC_COMPILER_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/compiler/*.cpp)
 list(FILTER AMBC_COMPILER_SOURCES EXCLUDE REGEX "/compiler/driver/")
-add_library(ambc_compiler STATIC ${AMBC_COMPILER_SOURCES} ${AMBC_TEMPLATE_SOURCE})
+add_library(ambc_compiler STATIC ${AMBC_COMPILER_SOURCES} ${AMBC_TEMPLATE_SOURCE} ${AMBC_RUNTIME_NAMES})
 target_include_directories(ambc_compiler PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/compiler
   ${CMAKE_CURRENT_BINARY_DIR}/generated_include)

@@ -230,6 +230,12 @@ add_test(NAME output_safety
 add_test(NAME fem_cli
   COMMAND ${CMAKE_COMMAND} -DAMBC=$<TARGET_FILE:ambc> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/fem_cli_check
           -P ${CMAKE_CURRENT_SOURCE_DIR}/fem_cli_check.cmake)
+# Every runtime name refused as a spec's name, every other name from the
+# runtime headers compiled into headers that build (tests/runtime_names_check.cmake).
+add_test(NAME runtime_names
+  COMMAND ${CMAKE_COMMAND} -DAMBC=$<TARGET_FILE:ambc> -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER}
+          -DNAMES=${AMBC_RUNTIME_NAMES} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/runtime_names_check
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/runtime_names_check.cmake)
 # A power-optimal table that reaches B_sat warns at compile, and the text
 # report has a power-optimal section (tests/power_warning_check.cmake).
 add_test(NAME power_optimal_warning

@@ -25,13 +25,13 @@ const std::set<std::string_view>& standard_macros() {
 }
 
 // Names the runtime (runtime/include/ambc/) declares in namespace ambc: a spec
-// called one of them would put `namespace ambc::<name>` over it.
+// called one of them would put `namespace ambc::<name>` over it. Found at
+// build time by the compiler in the runtime headers (cmake/runtime_names.cmake);
+// tests/runtime_names_check.cmake holds ambc to refusing each.
 const std::set<std::string_view>& runtime_names() {
     static const std::set<std::string_view> names = {
-        "runtime_version", "Vector",        "Matrix",          "multiply",          "quadratic_form",
-        "detail",          "hermite_line",  "hermite_polar",   "CapacitySegments",  "capacity_polar",
-        "capacity_line",   "combine_columns", "capacity_along", "any_infinite",     "sanitized_request",
-        "scale_to_capacity"};
+#include "runtime_names.inc"
+    };
     return names;
 }
 

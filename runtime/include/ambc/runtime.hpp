@@ -1,8 +1,8 @@
 // ambc runtime: the few fixed-size types and helpers that generated actuator
 // headers build on. Header-only, C++17, standard library only: no heap, no
 // exceptions, nothing that depends on the spec. A name added to namespace
-// ambc in any runtime header must join runtime_names() in
-// compiler/frontend/spec_reader.cpp, so that no spec can be called by it.
+// ambc in any runtime header is refused as a spec's name without more ado:
+// the build finds them all (cmake/runtime_names.cmake).
 #pragma once
 
 #include <array>
