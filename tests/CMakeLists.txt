@@ -236,6 +236,10 @@ add_test(NAME runtime_names
   COMMAND ${CMAKE_COMMAND} -DAMBC=$<TARGET_FILE:ambc> -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER}
           -DNAMES=${AMBC_RUNTIME_NAMES} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/runtime_names_check
           -P ${CMAKE_CURRENT_SOURCE_DIR}/runtime_names_check.cmake)
+# Headers built as C++14 stop at an #error naming C++17 (tests/cxx14_check.cmake).
+add_test(NAME cxx14_refused
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cxx14_check -P ${CMAKE_CURRENT_SOURCE_DIR}/cxx14_check.cmake)
 # A power-optimal table that reaches B_sat warns at compile, and the text
 # report has a power-optimal section (tests/power_warning_check.cmake).
 add_test(NAME power_optimal_warning

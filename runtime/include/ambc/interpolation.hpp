@@ -23,6 +23,10 @@
 // compile-time sizes, so the loops unroll as if written for them).
 #pragma once
 
+#if (defined(_MSVC_LANG) ? _MSVC_LANG : __cplusplus) < 201703L
+#error "ambc/interpolation.hpp needs C++17 or later: compile with -std=c++17 (or a later standard)"
+#endif
+
 #include <array>
 #include <cmath>
 #include <cstddef>

@@ -12,6 +12,10 @@
 //   jacobian(const T* x, T* J)      J: equations x unknowns, row-major, every entry written
 #pragma once
 
+#if (defined(_MSVC_LANG) ? _MSVC_LANG : __cplusplus) < 201703L
+#error "ambc/minimum_norm_newton.hpp needs C++17 or later: compile with -std=c++17 (or a later standard)"
+#endif
+
 #include <array>
 #include <cstddef>
 #include <limits>

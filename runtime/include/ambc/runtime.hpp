@@ -5,6 +5,10 @@
 // the build finds them all (cmake/runtime_names.cmake).
 #pragma once
 
+#if (defined(_MSVC_LANG) ? _MSVC_LANG : __cplusplus) < 201703L
+#error "ambc/runtime.hpp needs C++17 or later: compile with -std=c++17 (or a later standard)"
+#endif
+
 #include <array>
 #include <cstddef>
 

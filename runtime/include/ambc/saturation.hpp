@@ -11,6 +11,10 @@
 // solve::capacity_along computes the same from V_s and W).
 #pragma once
 
+#if (defined(_MSVC_LANG) ? _MSVC_LANG : __cplusplus) < 201703L
+#error "ambc/saturation.hpp needs C++17 or later: compile with -std=c++17 (or a later standard)"
+#endif
+
 #include <array>
 #include <cstddef>
 #include <limits>
