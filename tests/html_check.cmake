@@ -4,7 +4,9 @@
 #  * curves that lie on top of each other (half or more of one within 2 px
 #    of the other) differ in dash pattern or marker, so both stay visible;
 #  * each axis carries one quantity with one unit ("label [unit]"), every
-#    series of the figure is in that unit, and the label is what is drawn.
+#    series of the figure is in that unit, and the label is what is drawn;
+#  * a plot is at least 70 % of the page's column wide (issue 24: 500 px on
+#    a page of 1100 px columns and some 9000 px length).
 # The checker is first run on tests/html/bad_figures.html, which breaks each
 # rule once, and must find every break there: a checker that finds nothing
 # proves nothing.
@@ -65,6 +67,8 @@ window.addEventListener('load', () => {
         problems.push('coinciding curves in one style: ' + s[a].title + ' / ' + s[b].title + ' in ' + name(f, i));
     }
     if (f.dataset.yLabel === undefined) return;  // a drawing, not a plot
+    const width = Math.round(svg.getBoundingClientRect().width), column = document.body.clientWidth;
+    if (width < 0.7 * column) problems.push('a plot ' + width + ' px wide in a ' + column + ' px column in ' + name(f, i));
     const text = svg.textContent;
     for (const [axis, label] of [['x', f.dataset.xLabel], ['y', f.dataset.yLabel]]) {
       if (!label) continue;
@@ -106,7 +110,7 @@ endfunction()
 # The checker against a page that breaks each rule once.
 check_page(${SOURCE_DIR}/tests/html/bad_figures.html bad_figures)
 foreach(expected "coinciding curves in one style: a / b" "y axis (force [N] and stiffness [N/m]) has not one unit"
-                 "a series in N/m on an axis in N/V" "y axis label (|F| [N]) is not what is drawn")
+                 "a series in N/m on an axis in N/V" "y axis label (|F| [N]) is not what is drawn" "a plot 300 px wide in a")
   string(FIND "${problems}" "${expected}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "the figure checker missed \"${expected}\" in tests/html/bad_figures.html; it found: ${problems}")

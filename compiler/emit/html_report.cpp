@@ -19,6 +19,14 @@ using kainjow::mustache::data;
 constexpr double pi = 3.14159265358979323846;
 
 
+// Figures fill the page's column (templates/report.html.mustache: 1100 px at
+// most, the SVG scales down with a narrower window): drawn at 560 x 400 they
+// were half its width, small beside a page some 9000 px long.
+constexpr int plot_width = 1000, plot_height = 520;
+constexpr int polar_width = 820, polar_height = 840;
+// A figure's curves share one style each, ten styles in all (gnuplot.cpp).
+constexpr std::size_t most_curves = 10;
+
 // No grey: grey is a failed coil.
 const char* palette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
                          "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#393b79"};
@@ -250,14 +258,18 @@ std::string failed_text(const json& c) {
 }
 
 // Bias paper §4-5: capacity per failure case, table and polar curves.
+// With more feasible cases than a figure has styles, the figure draws the
+// ones a designer must see: the case without failures, the worst over all
+// cases in each direction (their envelope, when every case has the same
+// directions), and the cases of least load capacity; its caption says which.
 std::string linearization_section(const json& lin) {
     std::string html = "<table><tr><th>failed coils</th><th>feasible</th><th>c<sub>0</sub> [&radic;N]</th><th>load capacity [N]</th>"
                        "<th>multistart best [N]</th><th>limiting element</th><th>at angle [deg]</th><th>eq 27 residual</th></tr>";
-    Plot polar;
-    polar.title = "Load capacity per force direction (at each case's c0)";
-    polar.polar = true;
-    polar.y_label = "load capacity";
-    polar.y_unit = "N";
+    struct Drawn {
+        const json* c;
+        double capacity;
+    };
+    std::vector<Drawn> cases;
     for (const auto& c : lin["cases"]) {
         const bool feasible = c["feasible"].get<bool>();
         html += "<tr><td class='text'>" + failed_text(c) + "</td><td>" + (feasible ? "yes" : "no") + "</td>";
@@ -267,25 +279,76 @@ std::string linearization_section(const json& lin) {
                     "</td><td class='text'>" + escape_html(c["limiting"]["element"].get<std::string>()) + "</td><td>" +
                     (c["limiting"].contains("angle_deg") ? fmt::format("{:.1f}", std::round(c["limiting"]["angle_deg"].get<double>() * 10) / 10 + 0.0) : "&ndash;") + "</td><td>" +
                     number(c["residual"], "{:.2g}") + "</td></tr>";
-            if (c.contains("polar") && !c["polar"].empty() && polar.series.size() < 10) {
-                PlotSeries series{"failed: " + failed_text(c), {}, "N"};
-                for (const auto& point : c["polar"])
-                    series.points.emplace_back(point[0].get<double>() * pi / 180, point[1].get<double>());
-                if (!series.points.empty()) series.points.push_back(series.points.front());
-                polar.series.push_back(series);
-            }
+            if (c.contains("polar") && !c["polar"].empty()) cases.push_back({&c, c["load_capacity"].get<double>()});
         } else {
             html += "<td colspan='6' class='text'>" + escape_html(c.value("reason", std::string("no linearization"))) +
                     "</td></tr>";
         }
     }
     html += "</table>";
-    if (!polar.series.empty())
-        html += plot_figure(polar,
-                            "Largest force in each direction before any leg, back-iron or journal segment reaches B<sub>sat</sub> "
-                            "(bias paper eq 33-47), one curve per failure case; the radius is the capacity in newtons, the "
-                            "angle the force direction from the +x axis.",
-                            600, 620);
+    if (cases.empty()) return html;
+
+    Plot polar;
+    polar.title = "Load capacity per force direction (at each case's c0)";
+    polar.polar = true;
+    polar.y_label = "load capacity";
+    polar.y_unit = "N";
+    const auto curve = [](const std::string& title, const json& points) {
+        PlotSeries series{title, {}, "N"};
+        for (const auto& point : points) series.points.emplace_back(point[0].get<double>() * pi / 180, point[1].get<double>());
+        if (!series.points.empty()) series.points.push_back(series.points.front());
+        return series;
+    };
+    std::string which;
+    if (cases.size() <= most_curves) {
+        for (const auto& d : cases) polar.series.push_back(curve("failed: " + failed_text(*d.c), (*d.c)["polar"]));
+        which = cases.size() == 1 ? "the one case" : "one curve per case";
+    } else {
+        // The envelope: the least capacity of any case in each direction.
+        const json& first = (*cases.front().c)["polar"];
+        bool same_directions = true;
+        json envelope = first;
+        for (const auto& d : cases) {
+            const json& points = (*d.c)["polar"];
+            if (points.size() != first.size()) {
+                same_directions = false;
+                break;
+            }
+            for (std::size_t k = 0; k < points.size(); ++k) {
+                if (points[k][0].get<double>() != first[k][0].get<double>()) same_directions = false;
+                envelope[k][1] = std::min(envelope[k][1].get<double>(), points[k][1].get<double>());
+            }
+        }
+        std::vector<Drawn> order = cases;
+        std::stable_sort(order.begin(), order.end(), [](const Drawn& a, const Drawn& b) { return a.capacity < b.capacity; });
+        const auto base = std::find_if(cases.begin(), cases.end(), [](const Drawn& d) { return (*d.c)["failed"].empty(); });
+        std::size_t room = most_curves;
+        if (base != cases.end()) {
+            polar.series.push_back(curve("failed: none", (*base->c)["polar"]));
+            --room;
+        }
+        if (same_directions) {
+            polar.series.push_back(curve(fmt::format("worst of all {} cases", cases.size()), envelope));
+            --room;
+        }
+        std::size_t worst_drawn = 0;
+        for (const auto& d : order) {
+            if (worst_drawn == room) break;
+            if (base != cases.end() && d.c == base->c) continue;
+            polar.series.push_back(curve("failed: " + failed_text(*d.c), (*d.c)["polar"]));
+            ++worst_drawn;
+        }
+        which = fmt::format("{} curves for {} feasible cases: {}{}and the {} cases of least load capacity (from {:.4g} N); "
+                            "the table above lists every case",
+                            polar.series.size(), cases.size(), base != cases.end() ? "the case without failures, " : "",
+                            same_directions ? "the least capacity of any case in each direction, " : "", worst_drawn,
+                            order.front().capacity);
+    }
+    html += plot_figure(polar,
+                        "Largest force in each direction before any leg, back-iron or journal segment reaches B<sub>sat</sub> "
+                        "(bias paper eq 33-47), " + which + "; the radius is the capacity in newtons, the angle the force "
+                        "direction from the +x axis.",
+                        polar_width, polar_height);
     return html;
 }
 
@@ -311,7 +374,8 @@ std::string power_optimal_section(const json& power) {
     if (!linearization.points.empty()) plot.series.push_back(linearization);
     html += plot_figure(plot, std::string("Power-optimal inverse (continuation of eq 15 from the bias i<sub>o</sub>)") +
                                   (linearization.points.empty() ? "" : " against the bias linearization of eq 28") +
-                                  (watts ? ", in watts dissipated in the coils' resistance." : ", as the weighted current i'Qi (no coil resistance in the spec)."));
+                                  (watts ? ", in watts dissipated in the coils' resistance." : ", as the weighted current i'Qi (no coil resistance in the spec)."),
+                        plot_width, plot_height);
     if (power.contains("saturation") && power["saturation"].contains("directions")) {
         const auto& sat = power["saturation"];
         html += "<p>Flux-limited capacity (every pole, back-iron and journal flux held within B<sub>sat</sub>): ";
@@ -347,7 +411,7 @@ std::string power_optimal_section(const json& power) {
         if (!capacity.series.empty())
             html += plot_figure(capacity, "Largest force per direction: the flux-limited power-optimal map against the bias "
                                           "linearization (radius in newtons, angle from the +x axis).",
-                                600, 620);
+                                polar_width, polar_height);
     }
     return html;
 }
@@ -414,49 +478,86 @@ std::string dynamics_section(const json& report) {
     struct Figure {
         Plot magnitude, phase;
         std::string caption;
+        std::vector<std::string> zero, left_out;  // responses not drawn: zero (to round-off), beyond the styles
+        double largest = 0;
     };
     std::map<std::string, Figure> figures;  // by unit
     std::vector<std::string> order;
+    struct Response {
+        const json* r;
+        std::string unit, title;
+        bool command;
+        double largest;
+    };
+    std::vector<Response> responses;
     for (const auto& response : bode["responses"]) {
         const std::string output = response["output"].get<std::string>(), input = response["input"].get<std::string>();
         if (output.rfind("F", 0) != 0) continue;  // the force responses: K_i G_a and the band-limited stiffness
+        double largest = 0;
+        for (const auto& m : response["magnitude"]) largest = std::max(largest, std::abs(m.get<double>()));
         const std::string unit = response.value("unit", std::string("?"));
-        const bool command = input.rfind("Vref", 0) == 0;
+        responses.push_back({&response, unit, output + " / " + input, input.rfind("Vref", 0) == 0, largest});
         auto [it, added] = figures.try_emplace(unit);
-        Figure& f = it->second;
-        if (added) {
-            order.push_back(unit);
-            const std::string what = command ? "force per amplifier command" : "dynamic stiffness (force per displacement)";
+        if (added) order.push_back(unit);
+        it->second.largest = std::max(it->second.largest, largest);
+    }
+    for (const auto& resp : responses) {
+        const json& response = *resp.r;
+        Figure& f = figures.at(resp.unit);
+        if (f.magnitude.title.empty()) {
+            const std::string what = resp.command ? "force per amplifier command" : "dynamic stiffness (force per displacement)";
             f.magnitude.title = "|" + what + "|";
             f.phase.title = "phase of the " + what;
             f.magnitude.x_label = f.phase.x_label = "frequency";
             f.magnitude.x_unit = f.phase.x_unit = "Hz";
-            f.magnitude.y_label = command ? "|F / Vref|" : "|F / q|";
-            f.magnitude.y_unit = unit;
+            f.magnitude.y_label = resp.command ? "|F / Vref|" : "|F / q|";
+            f.magnitude.y_unit = resp.unit;
             f.phase.y_label = "phase";
             f.phase.y_unit = "deg";
             f.magnitude.log_x = f.phase.log_x = true;
             f.magnitude.extra = "set logscale y\nset format y '10^{%L}'";
-            f.caption = command ? "Force per amplifier command: K<sub>i</sub>G<sub>a</sub>(s) (eq 22), per circuit's command."
-                                : "Dynamic stiffness: the force per displacement with the back-EMF, &minus;K<sub>x</sub>G<sub>x</sub>(s) "
-                                  "for one axis (eq 22); its magnitude is |K<sub>x</sub>| at low frequency and falls with the amplifier's bandwidth.";
+            f.caption = resp.command ? "Force per amplifier command: K<sub>i</sub>G<sub>a</sub>(s) (eq 22), per circuit's command."
+                                     : "Dynamic stiffness: the force per displacement with the back-EMF, &minus;K<sub>x</sub>G<sub>x</sub>(s) "
+                                       "for one axis (eq 22); its magnitude is |K<sub>x</sub>| at low frequency and falls with the amplifier's bandwidth.";
         }
-        const std::string title = output + " / " + input;
-        PlotSeries m{title, {}, unit}, ph{title, {}, "deg"};
+        // A response that is zero, or round-off of zero (below 1e-9 of the
+        // figure's largest: a cross term of a symmetric stator), has no place
+        // on a log axis: drawn at 1e-300 it squashed the real curves.
+        if (resp.largest <= 1e-9 * f.largest) {
+            f.zero.push_back(resp.title);
+            continue;
+        }
+        if (f.magnitude.series.size() == most_curves) {
+            f.left_out.push_back(resp.title);
+            continue;
+        }
+        PlotSeries m{resp.title, {}, resp.unit}, ph{resp.title, {}, "deg"};
         for (std::size_t k = 0; k < frequency.size(); ++k) {
-            m.points.emplace_back(frequency[k].get<double>(), std::max(response["magnitude"][k].get<double>(), 1e-300));
+            const double magnitude = response["magnitude"][k].get<double>();
+            if (!(magnitude > 0)) continue;  // no point on a log axis
+            m.points.emplace_back(frequency[k].get<double>(), magnitude);
             ph.points.emplace_back(frequency[k].get<double>(), response["phase_deg"][k].get<double>());
         }
-        if (f.magnitude.series.size() < 8) {
-            f.magnitude.series.push_back(m);
-            f.phase.series.push_back(ph);
-        }
+        f.magnitude.series.push_back(m);
+        f.phase.series.push_back(ph);
     }
+    const auto listed = [](const std::vector<std::string>& titles) {
+        std::string s;
+        for (std::size_t k = 0; k < titles.size(); ++k)
+            s += (k == 0 ? "" : k + 1 == titles.size() ? " and " : ", ") + escape_html(titles[k]);
+        return s;
+    };
     if (!order.empty()) html += "<h3>Frequency responses of the actuator</h3>";
     for (const auto& unit : order) {
         const auto& f = figures.at(unit);
-        html += plot_figure(f.magnitude, f.caption + " Magnitude.");
-        html += plot_figure(f.phase, f.caption + " Phase.");
+        if (f.magnitude.series.empty()) continue;
+        std::string notes;
+        if (!f.zero.empty())
+            notes += " Not drawn, zero at every frequency (below 1e-9 of the largest): " + listed(f.zero) + ".";
+        if (!f.left_out.empty())
+            notes += fmt::format(" Not drawn (a figure has {} styles): ", most_curves) + listed(f.left_out) + ".";
+        html += plot_figure(f.magnitude, f.caption + " Magnitude." + notes, plot_width, plot_height);
+        html += plot_figure(f.phase, f.caption + " Phase." + notes, plot_width, plot_height);
     }
     return html;
 }
@@ -577,9 +678,11 @@ std::string closed_loop_section(const json& report) {
         sensitivity.extra = fmt::format("set yrange [-20:{:.3g}]\nset xrange [0.1:*]", std::max(top, 20 * std::log10(cd)) + 4);
         gain.extra = "set xrange [0.1:*]";
         html += plot_figure(sensitivity, "Sensitivity at each loop break (the other loops closed), with the ISO 14839-3 zone limits "
-                                         "on its peak.");
+                                         "on its peak.",
+                            plot_width, plot_height);
         gain.levels = {{0.0, "|L| = 1"}};
-        html += plot_figure(gain, "Loop gain at each break: its crossings of 0 dB are the gain crossovers of the phase margin.");
+        html += plot_figure(gain, "Loop gain at each break: its crossings of 0 dB are the gain crossovers of the phase margin.",
+                            plot_width, plot_height);
     }
     return html;
 }
