@@ -229,5 +229,32 @@ add_test(NAME hostile_file_names
           -DCXX=${CMAKE_CXX_COMPILER} "-DOCTAVE=${AMBC_OCTAVE}" -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/hostile_names
           -P ${CMAKE_CURRENT_SOURCE_DIR}/hostile_names_check.cmake)
 
+# Issue 24: no user file lost, nothing left behind, bounded work.
+# compile and report --html remove and replace only what ambc wrote; SIGINT
+# while writing leaves no staging folder (tests/output_safety_check.cmake).
+add_test(NAME output_safety
+  COMMAND ${CMAKE_COMMAND} -DAMBC=$<TARGET_FILE:ambc> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/output_safety_check
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/output_safety_check.cmake)
+# ambc fem's options, output folder, geometry bounds, and gmsh runs that fail,
+# hang or are interrupted, with a fake gmsh (tests/fem_cli_check.cmake).
+add_test(NAME fem_cli
+  COMMAND ${CMAKE_COMMAND} -DAMBC=$<TARGET_FILE:ambc> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/fem_cli_check
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/fem_cli_check.cmake)
+# Every runtime name refused as a spec's name, every other name from the
+# runtime headers compiled into headers that build (tests/runtime_names_check.cmake).
+add_test(NAME runtime_names
+  COMMAND ${CMAKE_COMMAND} -DAMBC=$<TARGET_FILE:ambc> -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER}
+          -DNAMES=${AMBC_RUNTIME_NAMES} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/runtime_names_check
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/runtime_names_check.cmake)
+# Headers built as C++14 stop at an #error naming C++17 (tests/cxx14_check.cmake).
+add_test(NAME cxx14_refused
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cxx14_check -P ${CMAKE_CURRENT_SOURCE_DIR}/cxx14_check.cmake)
+# A power-optimal table that reaches B_sat warns at compile, and the text
+# report has a power-optimal section (tests/power_warning_check.cmake).
+add_test(NAME power_optimal_warning
+  COMMAND ${CMAKE_COMMAND} -DAMBC=$<TARGET_FILE:ambc> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/power_warning_check
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/power_warning_check.cmake)
+
 # Cortex-M4F/M7/M3 under QEMU (registered only where the cross toolchain and QEMU are).
 add_subdirectory(qemu)

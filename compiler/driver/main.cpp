@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
@@ -34,6 +35,7 @@
 #include "emit/text_report.hpp"
 #include "emit/gnuplot.hpp"
 #include "fem/fem_check.hpp"
+#include "interruption.hpp"
 #include "ir/diagnostics.hpp"
 #include "pipeline.hpp"
 #include "frontend/spec_reader.hpp"
@@ -178,6 +180,35 @@ void require_directory_name(const std::string& dir, const std::string& option) {
     if (dir.empty()) throw UsageError(option + ": the directory name is empty");
 }
 
+// CLI::Range lets NaN through (every comparison with it is false): a number
+// must be finite and in [lo, hi].
+CLI::Validator finite_in(double lo, double hi) {
+    return CLI::Validator(
+        [lo, hi](std::string& text) -> std::string {
+            double value = 0;
+            std::size_t used = 0;
+            try {
+                value = std::stod(text, &used);
+            } catch (const std::exception&) {
+                used = 0;
+            }
+            if (used == 0 || used != text.size() || !std::isfinite(value) || value < lo || value > hi)
+                return fmt::format("{} is not a number from {:g} to {:g}", text, lo, hi);
+            return std::string();
+        },
+        fmt::format("NUMBER in [{:g} - {:g}]", lo, hi));
+}
+
+// The files `ambc fem` writes into its folder, each with its fingerprint's style.
+const std::vector<std::pair<std::string, ambc::emit::Fingerprint>>& fem_outputs() {
+    static const std::vector<std::pair<std::string, ambc::emit::Fingerprint>> files = {
+        {"fem.json", ambc::emit::Fingerprint::json_member},
+        {"model.geo", ambc::emit::Fingerprint::line_comment},
+        {"model.pro", ambc::emit::Fingerprint::line_comment},
+        {"fem_forces.svg", ambc::emit::Fingerprint::markup_comment}};
+    return files;
+}
+
 std::string spec_name_of(const std::string& path) {
     return fs::path(path).filename().string();
 }
@@ -268,13 +299,17 @@ int run(CLI::App& app, int argc, char** argv) {
     auto* fem = app.add_subcommand("fem", "Check the circuit model against a 2-D finite-element solution of the spec's geometry "
                                           "(gmsh and GetDP)");
     fem->add_option("spec", specs, "actuator spec (YAML) with a geometry: block")->required()->expected(1);
-    fem->add_option("-o,--output", fem_dir, "write fem.json, fem_forces.svg and the nominal model's .geo/.pro to DIR "
-                                            "(default: <name>_fem)");
+    auto* fem_output = fem->add_option("-o,--output", fem_dir,
+                                       "write fem.json, fem_forces.svg and the nominal model's .geo/.pro to DIR "
+                                       "(default: <name>_fem); a file there of those names that ambc did not write is refused");
     fem->add_option("--mesh", fem_options.mesh, "element size in the air gap, in units of the gap (default 0.25)")
-        ->check(CLI::Range(0.01, 2.0));
+        ->check(finite_in(0.01, 2.0));
     fem->add_option("--displacement", fem_options.displacement, "rotor displacement of the displaced points, in units of the gap "
                                                                 "(default 0.1)")
-        ->check(CLI::Range(0.001, 0.2));
+        ->check(finite_in(0.001, 0.2));
+    fem->add_option("--time-limit", fem_options.time_limit, "seconds one gmsh or GetDP run may take before it is stopped "
+                                                            "(default 600)")
+        ->check(finite_in(1, 86400));
     fem->add_option("-j,--jobs", fem_options.parallel, "solver processes at once (default 2)")->check(CLI::Range(1, 64));
     fem->add_flag("--small", fem_options.small, "three operating points only (nominal bias, control, displaced)");
     fem->add_flag("--no-convergence", fem_no_convergence, "skip the solve at half the mesh size");
@@ -313,6 +348,7 @@ int run(CLI::App& app, int argc, char** argv) {
     const Verbosity verbosity = quiet ? Verbosity::quiet : verbose ? Verbosity::verbose : Verbosity::normal;
     if (compile->parsed() || outputs->parsed()) require_directory_name(output_dir, "-o");
     if (html_given) require_directory_name(html_dir, "--html");
+    if (fem->parsed() && fem_output->count() > 0) require_directory_name(fem_dir, "-o");
 
     std::optional<StderrProgress> shown;
     if (verbosity != Verbosity::quiet) shown.emplace(verbosity == Verbosity::verbose, std::chrono::seconds(1));
@@ -340,24 +376,46 @@ int run(CLI::App& app, int argc, char** argv) {
         return exit_ok;
     }
 
+    // Where the output goes is checked before the solving, which takes long:
+    // a wrong -o, or a file ambc may not replace, fails at once.
+    const auto fem_folder = [&] {
+        return fem_dir.empty() ? fs::path(actuators.front().name + "_fem") : fs::path(fem_dir);
+    };
+    if (compile->parsed()) ambc::emit::check_output_directory(output_dir);
+    if (html_given) {
+        ambc::emit::check_output_directory(html_dir);
+        ambc::emit::check_replaceable(fs::path(html_dir) / "index.html");
+    }
+    if (fem->parsed()) {
+        ambc::emit::check_output_directory(fem_folder());
+        for (const auto& [file, style] : fem_outputs()) ambc::emit::check_replaceable(fem_folder() / file);
+    }
+
     // Compile every spec before writing anything: one bad spec leaves no output.
     std::vector<ambc::Compilation> compilations;
     for (const auto& a : actuators) compilations.push_back(ambc::compile_actuator(a, progress));
+    // What solving found that a designer must hear (file:line:col: warning: ...).
+    if (compile->parsed() || report->parsed())
+        for (const auto& c : compilations)
+            if (c.power_optimal)
+                for (const auto& warning : ambc::emit::power_optimal_warnings(c.model, *c.power_optimal))
+                    std::cerr << warning.str() << "\n";
 
     if (fem->parsed()) {
         const auto& c = compilations.front();
         fem_options.convergence = !fem_no_convergence;
         const auto result = ambc::fem::run_fem_check(c, fem_options, progress);
-        const fs::path dir = fem_dir.empty() ? fs::path(c.model.actuator.name + "_fem") : fs::path(fem_dir);
-        fs::create_directories(dir);
-        ambc::emit::write_file_atomically(dir / "fem.json", ambc::fem::fem_json(result).dump(2) + "\n");
+        const fs::path dir = fem_folder();
+        const auto write = [&](const std::string& file, const std::string& text) {
+            for (const auto& [name, style] : fem_outputs())
+                if (name == file) ambc::emit::write_owned_file(dir / file, text, style);
+        };
+        write("fem.json", ambc::fem::fem_json(result).dump(2) + "\n");
         if (!result.points.empty()) {
             const auto& nominal_point = result.points.front().point;
-            ambc::emit::write_file_atomically(dir / "model.geo",
-                                              ambc::fem::geo_file(result.section, nominal_point, ambc::fem::MeshOptions{fem_options.mesh}));
-            ambc::emit::write_file_atomically(dir / "model.pro",
-                                              ambc::fem::pro_file(result.section, nominal_point, result.iron.relative));
-            ambc::emit::write_file_atomically(dir / "fem_forces.svg", ambc::emit::plot_svg(ambc::fem::fem_plot(result)) + "\n");
+            write("model.geo", ambc::fem::geo_file(result.section, nominal_point, ambc::fem::MeshOptions{fem_options.mesh}));
+            write("model.pro", ambc::fem::pro_file(result.section, nominal_point, result.iron.relative));
+            write("fem_forces.svg", ambc::emit::plot_svg(ambc::fem::fem_plot(result)) + "\n");
         }
         out.write(ambc::fem::fem_table(result));
         out.finish();  // the table before the note on stderr, which would otherwise land inside it on a terminal
@@ -369,13 +427,14 @@ int run(CLI::App& app, int argc, char** argv) {
         const auto report_json = ambc::report_json(c);
         if (html_given) {
             const fs::path page = fs::path(html_dir) / "index.html";
-            ambc::emit::write_file_atomically(page, ambc::emit::html_report(report_json));
+            ambc::emit::write_owned_file(page, ambc::emit::html_report(report_json), ambc::emit::Fingerprint::markup_comment);
             if (verbosity != Verbosity::quiet) std::fprintf(stderr, "wrote %s\n", page.lexically_normal().c_str());
         }
         if (as_json) out.write(report_json.dump(2) + "\n");
         else if (!html_given)
             out.write(ambc::emit::text_report(c.model, c.nominal) +
                       (c.linearization ? ambc::emit::linearization_text(c.model, *c.linearization) : std::string()) +
+                      (c.power_optimal ? ambc::emit::power_optimal_text(c.model, *c.power_optimal) : std::string()) +
                       (c.electrical ? ambc::emit::dynamics_text(c.model, *c.electrical) : std::string()));
         out.finish();
         return exit_ok;
@@ -393,6 +452,9 @@ int run(CLI::App& app, int argc, char** argv) {
         for (const auto& gone : r.removed)
             std::fprintf(stderr, "ambc: warning: removed %s, which %s no longer produces\n",
                          shown_path(output_dir, name + "/" + gone).c_str(), compilations[s].model.actuator.spec_file.c_str());
+        for (const auto& kept : r.kept)
+            std::fprintf(stderr, "ambc: warning: left %s, a staging folder of ambc's, where it is: it holds something ambc "
+                         "did not write\n", kept.lexically_normal().c_str());
     }
     if (verbosity != Verbosity::quiet) {
         std::size_t next = 0;
@@ -417,6 +479,8 @@ int run(CLI::App& app, int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    // Before any thread starts (interruption.hpp): Ctrl-C and kill leave no temporaries.
+    ambc::interruption::install();
     CLI::App app{"ambc: compiles an active magnetic bearing actuator spec into a fixed-size C++ force model"};
     try {
         return run(app, argc, argv);
