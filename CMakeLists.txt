@@ -35,6 +35,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
 # SLSQP maximises the load capacity of the bias linearization (solve/bias/capacity_optimiser.cpp).
 find_package(NLopt 2.7 REQUIRED)
+# LAPACK's balanced eigensolver (dgebal, dgeev) gives the poles of the dynamic
+# models (solve/dynamics/eigenvalues.cpp): Eigen's EigenSolver does not balance.
+find_package(LAPACK REQUIRED)
 # Ipopt is the tests' and benchmark's second, independent optimiser for it.
 if(AMBC_BUILD_TESTS OR AMBC_BUILD_BENCHMARKS)
   pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
@@ -75,7 +78,7 @@ target_include_directories(ambc_compiler PUBLIC
 # The compiler's solvers call the runtime's kernels (the eq 72-73 Newton,
 # interpolation): one copy of each algorithm, the one firmware runs.
 target_link_libraries(ambc_compiler PUBLIC ambc_runtime PkgConfig::GINAC Eigen3::Eigen fmt::fmt yaml-cpp
-  nlohmann_json::nlohmann_json SUNDIALS::cvode SUNDIALS::nvecserial NLopt::nlopt)
+  nlohmann_json::nlohmann_json SUNDIALS::cvode SUNDIALS::nvecserial NLopt::nlopt LAPACK::LAPACK)
 # Eigen, GiNaC and the other headers cost about 4 s of parsing per source file
 # at -O3, most of a clean build: parse them once per target instead.
 set(AMBC_PRECOMPILED_HEADERS <Eigen/Dense> <ginac/ginac.h> <fmt/format.h> <yaml-cpp/yaml.h> <nlohmann/json.hpp>)

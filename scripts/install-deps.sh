@@ -6,7 +6,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libginac-dev libcln-dev libeigen3-dev libsundials-dev libfmt-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libkainjow-mustache-dev
-  libnlopt-cxx-dev coinor-libipopt-dev
+  libnlopt-cxx-dev coinor-libipopt-dev liblapack-dev
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
   clang libclang-rt-14-dev chromium octave gmsh getdp
 )

@@ -9,6 +9,7 @@
 #include "model/magnetic_model.hpp"
 #include "solve/dynamics/controller_realisation.hpp"
 #include "solve/dynamics/dynamics.hpp"
+#include "solve/dynamics/eigenvalues.hpp"
 #include "solve/nominal.hpp"
 
 namespace ambc::solve {
@@ -33,6 +34,8 @@ struct LoopParts {
     MatrixXd T;
     bool discrete = false;
     double sample_time = 0.0;
+    // Sampled: (Ag − I)/T and (Ac − I)/T, computed without cancellation (DiscreteStateSpace::delta).
+    MatrixXd Ag_delta, Ac_delta;
 };
 
 // The loop's state matrix with a gain kappa_r on each command (all 1: the loop as built).
@@ -47,6 +50,42 @@ MatrixXd loop_matrix(const LoopParts& l, const VectorXd& kappa) {
         A.bottomRightCorner(nc, nc) = l.Ac;
     }
     return A;
+}
+
+// The matrix whose eigenvalues are the loop's poles: the state matrix of a
+// continuous loop; of a sampled one (A_cl − I)/T, the delta operator's, so that
+// a pole z = 1 + T μ keeps its distance from 1 at any sample rate.
+MatrixXd spectral_matrix(const LoopParts& l, const VectorXd& kappa) {
+    if (!l.discrete) return loop_matrix(l, kappa);
+    const MatrixXd Tk = l.T * kappa.asDiagonal();
+    const double h = l.sample_time;
+    const Index ng = l.Ag.rows(), nc = l.Ac.rows();
+    MatrixXd A(ng + nc, ng + nc);
+    A.topLeftCorner(ng, ng) = l.Ag_delta - (l.Bg / h) * Tk * l.Dc * l.Cg;
+    if (nc > 0) {
+        A.topRightCorner(ng, nc) = (l.Bg / h) * Tk * l.Cc;
+        A.bottomLeftCorner(nc, ng) = -(l.Bc / h) * l.Cg;
+        A.bottomRightCorner(nc, nc) = l.Ac_delta;
+    }
+    return A;
+}
+
+// A spectral value as a pole: itself (continuous), or z = 1 + T μ.
+cd z_of(cd mu, double T) { return 1.0 + T * mu; }
+
+// ln(z)/T for z = 1 + w, w = T μ, without forming 1 + w: log1p of the
+// modulus squared, |1 + w|² − 1 = 2 Re w + |w|².
+cd s_of_delta(cd mu, double T) {
+    const cd w = T * mu;
+    const double grow = 2.0 * w.real() + std::norm(w);
+    return cd(0.5 * std::log1p(grow), std::atan2(w.imag(), 1.0 + w.real())) / T;
+}
+
+// 1 − |z| of a sampled pole without cancellation (its distance inside the unit circle).
+double inside_unit_circle(cd mu, double T) {
+    const cd w = T * mu;
+    const double grow = 2.0 * w.real() + std::norm(w);
+    return -grow / (1.0 + std::abs(1.0 + w));
 }
 
 // The loop opened at command o (the others closed): input w = the command
@@ -67,8 +106,14 @@ StateSpace opened_at(const LoopParts& l, Index o) {
     return s;
 }
 
-bool is_stable(const std::vector<cd>& p, bool discrete) {
-    return std::all_of(p.begin(), p.end(), [&](cd v) { return discrete ? std::abs(v) < 1.0 : v.real() < 0.0; });
+// Over the spectral matrix's eigenvalues (spectral_matrix): every one in the
+// left half-plane, or inside the unit circle. No values (a matrix that is not
+// finite, or a solver that failed) prove nothing: not stable.
+bool is_stable(const std::vector<cd>& spectrum, const LoopParts& l, Index states) {
+    if (static_cast<Index>(spectrum.size()) != states) return false;
+    return std::all_of(spectrum.begin(), spectrum.end(), [&](cd v) {
+        return l.discrete ? inside_unit_circle(v, l.sample_time) > 0.0 : v.real() < 0.0;
+    });
 }
 
 cd frequency_point(const LoopParts& l, double w) {
@@ -82,25 +127,31 @@ cd siso_response(const StateSpace& s, cd at) {
     return (s.C.row(0).cast<cd>() * x)(0) + s.D(0, 0);
 }
 
-// s-plane equivalent of a pole: itself, or ln(z)/T for a sampled loop.
+// s-plane equivalent of a pole in z: ln(z)/T (for the open loop's poles, which only place the frequency grid).
 cd s_plane(cd p, bool discrete, double T) { return discrete ? std::log(p) / T : p; }
 
-// The frequency at which an eigenvalue crosses the stability boundary [Hz].
-double crossing_hz(const std::vector<cd>& p, bool discrete, double T) {
+// s-plane equivalent of a spectral value (see spectral_matrix).
+cd s_of_spectral(cd v, const LoopParts& l) { return l.discrete ? s_of_delta(v, l.sample_time) : v; }
+
+// The frequency at which an eigenvalue crosses the stability boundary [Hz] (spectral values).
+double crossing_hz(const std::vector<cd>& p, const LoopParts& l) {
+    if (p.empty()) return nan;
     cd worst = p.front();
     for (const auto& v : p)
-        if (discrete ? std::abs(v) > std::abs(worst) : v.real() > worst.real()) worst = v;
-    return std::abs(s_plane(worst, discrete, T).imag()) / two_pi;
+        if (l.discrete ? inside_unit_circle(v, l.sample_time) < inside_unit_circle(worst, l.sample_time) : v.real() > worst.real())
+            worst = v;
+    return std::abs(s_of_spectral(worst, l).imag()) / two_pi;
 }
 
 // Frequencies [rad/s] covering the loop's dynamics: two decades beyond its
 // slowest and fastest poles (a sampled loop stops short of Nyquist), 200 a decade.
+// `closed` are s-plane poles, `open` the open loop's eigenvalues in its own domain.
 std::vector<double> grid(const LoopParts& l, const std::vector<cd>& closed, const std::vector<cd>& open) {
     double low = std::numeric_limits<double>::infinity(), high = 0.0;
     for (const auto* set : {&closed, &open})
         for (const auto& p : *set) {
-            const double w = std::abs(s_plane(p, l.discrete, l.sample_time));
-            if (!(w > 1e-9)) continue;
+            const double w = std::abs(set == &open ? s_plane(p, l.discrete, l.sample_time) : p);
+            if (!(w > 1e-9) || !std::isfinite(w)) continue;
             low = std::min(low, w);
             high = std::max(high, w);
         }
@@ -141,10 +192,11 @@ struct Boundary {
 // crossings' own gains among its rungs) away from 1 until the loop is
 // unstable, then bisect on the gain. Returns the boundary, or gain 0/inf.
 Boundary stability_boundary(const LoopParts& l, Index o, const std::vector<double>& crossing_gains, bool upward) {
+    const Index states = l.Ag.rows() + l.Ac.rows();
     auto poles_at = [&](double k) {
         VectorXd kappa = VectorXd::Ones(l.T.cols());
         kappa(o) = k;
-        return poles(loop_matrix(l, kappa));
+        return balanced_eigenvalues(spectral_matrix(l, kappa));
     };
     std::vector<double> ladder;
     for (double k = 1.0; upward ? k <= 1e6 : k >= 1e-6; k = upward ? k * 1.15 : k / 1.15) ladder.push_back(k);
@@ -159,17 +211,17 @@ Boundary stability_boundary(const LoopParts& l, Index o, const std::vector<doubl
     double last_stable = 1.0;
     for (double k : ladder) {
         if (upward ? k <= 1.0 : k >= 1.0) continue;
-        if (is_stable(poles_at(k), l.discrete)) {
+        if (is_stable(poles_at(k), l, states)) {
             last_stable = k;
             continue;
         }
         double a = last_stable, b = k;  // stable at a, unstable at b
         for (int i = 0; i < 60; ++i) {
             const double m = std::sqrt(a * b);
-            (is_stable(poles_at(m), l.discrete) ? a : b) = m;
+            (is_stable(poles_at(m), l, states) ? a : b) = m;
         }
         const double boundary = std::sqrt(a * b);
-        return {boundary, crossing_hz(poles_at(b), l.discrete, l.sample_time)};
+        return {boundary, crossing_hz(poles_at(b), l)};
     }
     return {upward ? no_margin : 0.0, nan};
 }
@@ -247,33 +299,66 @@ LoopBreak analyse_break(const LoopParts& l, Index o, const std::string& name, co
     return b;
 }
 
-std::string pole_text(cd p) {
-    if (p.imag() == 0.0) return fmt::format("{:.4g}", p.real());
-    return fmt::format("{:.4g}{}{:.4g}j", p.real(), p.imag() < 0 ? "-" : "+", std::abs(p.imag()));
-}
+std::string pole_text(cd p) { return complex_text(p, 4); }
 
-ClosedLoopModel analyse(const LoopParts& l, const std::string& stiffness, const std::vector<std::string>& commands) {
+ClosedLoopModel analyse(const LoopParts& l, const std::string& stiffness, const std::vector<std::string>& commands,
+                        const SourceLocation& where) {
     ClosedLoopModel m;
     m.stiffness = stiffness;
     m.discrete = l.discrete;
     m.sample_time = l.sample_time;
+    const std::string name = fmt::format("the closed loop ({}, {})", stiffness,
+                                         l.discrete ? fmt::format("sampled at {:g} Hz", 1.0 / l.sample_time) : "continuous");
     const Index ng = l.Ag.rows(), nc = l.Ac.rows();
-    m.closed.A = loop_matrix(l, VectorXd::Ones(l.T.cols()));
+    const VectorXd ones = VectorXd::Ones(l.T.cols());
+    m.closed.A = loop_matrix(l, ones);
     m.closed.B = MatrixXd::Zero(ng + nc, l.Bf.cols());
     m.closed.B.topRows(ng) = l.Bf;
     m.closed.C = MatrixXd::Zero(l.Cq.rows(), ng + nc);
     m.closed.C.leftCols(ng) = l.Cq;
     m.closed.D = MatrixXd::Zero(l.Cq.rows(), l.Bf.cols());
-    const std::vector<cd> raw = poles(m.closed.A);
-    for (const auto& p : raw) {
-        if (l.discrete) m.z_poles.push_back(p);
-        const cd s = s_plane(p, l.discrete, l.sample_time);
+
+    // Every pole verified (solve/dynamics/eigenvalues.hpp), and a verdict only
+    // where each pole's error is smaller than its distance from the boundary.
+    const MatrixXd spectral = spectral_matrix(l, ones);
+    const VerifiedEigenvalues v = verified_eigenvalues(spectral);
+    if (!v.finite || !m.closed.A.allFinite())
+        throw SpecError(where, fmt::format("{} has a state matrix with entries beyond double precision (largest finite gain "
+                                           "of the loop: the controller, sensor and plant gains multiplied): its poles cannot "
+                                           "be computed",
+                                           name));
+    const double T = l.sample_time;
+    auto s_of = [&](cd value) { return s_of_spectral(value, l); };
+    if (!v.accurate) {
+        const std::size_t w = v.worst;
+        const std::string near = l.discrete ? fmt::format("z = {}", complex_text(z_of(v.values[w], T), 6))
+                                            : pole_text(v.values[w]) + " 1/s";
+        throw SpecError(where, fmt::format("{} cannot be solved to the accuracy its poles are reported with ({:g} of their "
+                                           "modulus): near {} two eigensolvers on the balanced state matrix (LAPACK in "
+                                           "double, Eigen in long double) differ by {:.2g}, as they do at a repeated or "
+                                           "tightly clustered pole",
+                                           name, pole_relative_tolerance, near, l.discrete ? v.error[w] * T : v.error[w]));
+    }
+    std::vector<cd> s_poles;
+    for (std::size_t i = 0; i < v.values.size(); ++i) {
+        const cd value = v.values[i];
+        const double margin = l.discrete ? inside_unit_circle(value, T) : -value.real();
+        const double error = l.discrete ? v.error[i] * T : v.error[i];
+        if (!(std::abs(margin) > error))
+            throw SpecError(where, fmt::format("{} has a pole at {} 1/s{} whose distance from the stability boundary "
+                                               "({:.3g}) is within its error ({:.3g}): whether the loop is stable cannot be "
+                                               "decided in double precision",
+                                               name, pole_text(s_of(value)),
+                                               l.discrete ? fmt::format(" (z = {})", complex_text(z_of(value, T), 12)) : std::string(),
+                                               std::abs(margin), error));
+        const cd s = s_of(value);
+        if (l.discrete) m.z_poles.push_back(z_of(value, T));
         m.poles.push_back(s);
         const double magnitude = std::abs(s);
         m.damping.push_back(magnitude > 0 ? -s.real() / magnitude : nan);
         m.natural_frequency_hz.push_back(magnitude / two_pi);
     }
-    m.stable = is_stable(raw, l.discrete);
+    m.stable = is_stable(v.values, l, ng + nc);
     if (m.stable) {
         std::size_t least = 0;
         for (std::size_t i = 0; i < m.poles.size(); ++i)
@@ -283,17 +368,17 @@ ClosedLoopModel analyse(const LoopParts& l, const std::string& stiffness, const 
                                   l.discrete ? "inside the unit circle" : "in the left half-plane",
                                   pole_text(m.poles[least]), m.damping[least], m.natural_frequency_hz[least]);
         for (Index o = 0; o < l.T.cols(); ++o) {
-            m.loops.push_back(analyse_break(l, o, commands[static_cast<std::size_t>(o)], raw));
+            m.loops.push_back(analyse_break(l, o, commands[static_cast<std::size_t>(o)], m.poles));
             m.loops.back().iso_zone = iso_14839_3_zone(m.loops.back().sensitivity_peak);
         }
     } else {
         std::string list;
         int count = 0;
-        for (std::size_t i = 0; i < raw.size(); ++i) {
-            const bool bad = l.discrete ? std::abs(raw[i]) >= 1.0 : raw[i].real() >= 0.0;
+        for (std::size_t i = 0; i < v.values.size(); ++i) {
+            const bool bad = l.discrete ? inside_unit_circle(v.values[i], T) <= 0.0 : v.values[i].real() >= 0.0;
             if (!bad) continue;
             ++count;
-            if (raw[i].imag() < 0) continue;  // its conjugate is listed (ln z̄ = conj ln z for a sampled loop)
+            if (m.poles[i].imag() < 0) continue;  // its conjugate is listed (ln z̄ = conj ln z for a sampled loop)
             list += (list.empty() ? "" : ", ") + pole_text(m.poles[i]) + (m.poles[i].imag() != 0.0 ? " (and conjugate)" : "");
         }
         m.statement = fmt::format("UNSTABLE: {} closed-loop pole{} {}: {} [1/s]", count, count == 1 ? "" : "s",
@@ -338,27 +423,35 @@ MeasuredPlant measure(const StateSpace& plant, Index m, Index p, const std::vect
     return out;
 }
 
-LoopParts parts(const MeasuredPlant& plant, Index m, const MatrixXd& Ac, const MatrixXd& Bc, const MatrixXd& Cc,
-                const MatrixXd& Dc, const MatrixXd& T, std::optional<double> sample_time) {
+// The loop's parts: the measured plant (continuous, or by zero-order hold at
+// the controller's sample time) and the controller (continuous, or discrete).
+LoopParts parts(const MeasuredPlant& plant, Index m, const StateSpace* continuous, const DiscreteStateSpace* discrete,
+                const MatrixXd& T) {
     LoopParts l;
-    if (sample_time) {
-        const DiscreteStateSpace d = discretise(plant.g, *sample_time);
+    if (discrete) {
+        const DiscreteStateSpace d = discretise(plant.g, discrete->sample_time);
         l.Ag = d.A;
+        l.Ag_delta = d.delta;
         l.Bg = d.B.leftCols(m);
         l.Bf = d.B.rightCols(d.B.cols() - m);
         l.discrete = true;
-        l.sample_time = *sample_time;
+        l.sample_time = discrete->sample_time;
+        l.Ac = discrete->A;
+        l.Ac_delta = discrete->delta;
+        l.Bc = discrete->B;
+        l.Cc = discrete->C;
+        l.Dc = discrete->D;
     } else {
         l.Ag = plant.g.A;
         l.Bg = plant.g.B.leftCols(m);
         l.Bf = plant.g.B.rightCols(plant.g.B.cols() - m);
+        l.Ac = continuous->A;
+        l.Bc = continuous->B;
+        l.Cc = continuous->C;
+        l.Dc = continuous->D;
     }
     l.Cg = plant.g.C;
     l.Cq = plant.Cq;
-    l.Ac = Ac;
-    l.Bc = Bc;
-    l.Cc = Cc;
-    l.Dc = Dc;
     l.T = T;
     return l;
 }
@@ -424,8 +517,21 @@ ClosedLoopAnalysis analyse_closed_loop(const model::MagneticModel& model, const 
     if (el.amplifier.sample_rate) T = 1.0 / to_double(*el.amplifier.sample_rate);
     const StateSpace k = realise_controller(c);
     a.discrete_controller = c.domain == ir::ControllerDomain::discrete;
+    // The controller's own poles first: a realisation whose poles its double
+    // coefficients do not fix (a root repeated k times moves by about
+    // 1e-16^(1/k) of its size when a coefficient is rounded) is not the law
+    // the spec wrote, for the loop or for firmware.
+    if (const VerifiedEigenvalues own = verified_eigenvalues(k.A); !own.accurate) {
+        const std::size_t w = own.worst;
+        throw SpecError(c.where, fmt::format("the controller's poles (the roots of its denominator) cannot be computed to "
+                                             "{:g} of their modulus from its coefficients in double precision: near {}{} two "
+                                             "eigensolvers (LAPACK, double; Eigen, long double) differ by {:.2g}, as they do "
+                                             "at a root repeated many times",
+                                             pole_relative_tolerance, a.discrete_controller ? "z = " : "s = ",
+                                             complex_text(own.values[w], 6), own.error[w]));
+    }
     if (a.discrete_controller) {
-        DiscreteStateSpace d{k.A, k.B, k.C, k.D, *T};
+        DiscreteStateSpace d{k.A, k.B, k.C, k.D, *T, (k.A - MatrixXd::Identity(k.A.rows(), k.A.cols())) / *T};
         a.controller_discrete = d;
     } else {
         a.controller = k;
@@ -439,17 +545,17 @@ ClosedLoopAnalysis analyse_closed_loop(const model::MagneticModel& model, const 
     const MeasuredPlant band_limited = measure(*dynamics.plant, m, p, a.sensor_gain, a.sensor_bandwidth_hz);
     const MeasuredPlant static_plant = measure(*static_dynamics.plant, m, p, a.sensor_gain, a.sensor_bandwidth_hz);
 
+    const SourceLocation& where = c.where;
     if (a.discrete_controller) {
         const auto& d = *a.controller_discrete;
-        a.band_limited = analyse(parts(band_limited, m, d.A, d.B, d.C, d.D, a.distribution, T), "K_x G_x(s)", a.commands);
-        a.static_stiffness = analyse(parts(static_plant, m, d.A, d.B, d.C, d.D, a.distribution, T), "static K_x", a.commands);
+        a.band_limited = analyse(parts(band_limited, m, nullptr, &d, a.distribution), "K_x G_x(s)", a.commands, where);
+        a.static_stiffness = analyse(parts(static_plant, m, nullptr, &d, a.distribution), "static K_x", a.commands, where);
     } else {
-        a.band_limited = analyse(parts(band_limited, m, k.A, k.B, k.C, k.D, a.distribution, std::nullopt), "K_x G_x(s)", a.commands);
-        a.static_stiffness =
-            analyse(parts(static_plant, m, k.A, k.B, k.C, k.D, a.distribution, std::nullopt), "static K_x", a.commands);
+        a.band_limited = analyse(parts(band_limited, m, &k, nullptr, a.distribution), "K_x G_x(s)", a.commands, where);
+        a.static_stiffness = analyse(parts(static_plant, m, &k, nullptr, a.distribution), "static K_x", a.commands, where);
         if (T) {
             const auto& d = *a.controller_discrete;
-            a.sampled = analyse(parts(band_limited, m, d.A, d.B, d.C, d.D, a.distribution, T), "K_x G_x(s)", a.commands);
+            a.sampled = analyse(parts(band_limited, m, nullptr, &d, a.distribution), "K_x G_x(s)", a.commands, where);
         }
     }
     return a;

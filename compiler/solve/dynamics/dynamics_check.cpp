@@ -8,6 +8,7 @@
 #include <limits>
 #include <vector>
 
+#include "solve/dynamics/eigenvalues.hpp"
 #include "solve/nominal.hpp"
 
 namespace ambc::solve {
@@ -195,6 +196,19 @@ MatrixXcd response(const StateSpace& m, cd s) {
     return m.C.cast<cd>() * resolvent.partialPivLu().solve(m.B.cast<cd>()) + m.D.cast<cd>();
 }
 
+// The tolerance of a response at s: 1e-6, or what round-off alone gives there
+// when more. Both sides solve with the resolvent sI − A, whose condition number
+// κ multiplies round-off: an eddy lag fitted over six decades puts poles from
+// 1e-4 to 4.5e8 1/s in one model, κ ≈ 1e12 at the lowest frequencies checked,
+// where two correct computations differ by 1e-5.
+double response_tolerance(const StateSpace& m, cd s) {
+    const auto n = m.A.rows();
+    if (n == 0) return 1e-6;
+    const MatrixXcd resolvent = s * MatrixXcd::Identity(n, n) - m.A.cast<cd>();
+    const double rcond = resolvent.partialPivLu().rcond();
+    return std::max(1e-6, 1e3 * std::numeric_limits<double>::epsilon() / std::max(rcond, 1e-300));
+}
+
 // Frequencies [rad/s] spanning the model's poles, two decades beyond each end.
 std::vector<double> frequencies(const std::vector<cd>& model_poles) {
     double low = std::numeric_limits<double>::infinity(), high = 0.0;
@@ -218,8 +232,7 @@ std::vector<double> frequencies(const std::vector<cd>& model_poles) {
 // one unit (forces, currents, positions) so that a small one is not hidden by a large one.
 std::string compare_response(const MatrixXcd& computed, const MatrixXcd& direct, const std::vector<Index>& block_rows,
                              const std::vector<std::string>& inputs, const std::vector<std::string>& outputs, double w,
-                             const std::string& model_name) {
-    constexpr double tolerance = 1e-6;
+                             const std::string& model_name, double tolerance) {
     Index first = 0;
     for (Index rows : block_rows) {
         double block_scale = 0.0;
@@ -243,7 +256,8 @@ std::string compare_response(const MatrixXcd& computed, const MatrixXcd& direct,
     return "";
 }
 
-std::string check_frequency_responses(const model::MagneticModel& model, const ElectricalStage& stage) {
+// `in_plant` (may be null) is set when the failure is the plant's (the actuator's response agreed).
+std::string check_frequency_responses(const model::MagneticModel& model, const ElectricalStage& stage, bool* in_plant = nullptr) {
     const auto& e = stage.numbers;
     const auto& d = stage.dynamics;
     const auto m = e.L.rows();
@@ -264,7 +278,8 @@ std::string check_frequency_responses(const model::MagneticModel& model, const E
         direct.block(p, m + p, m, p) = from_velocity;
         direct.block(0, m + p, p, p) = ge * e.Ki.cast<cd>() * from_velocity;
         const MatrixXcd actuator = response(d.actuator, s);
-        if (auto problem = compare_response(actuator, direct, {p, m}, d.actuator.inputs, d.actuator.outputs, w, "actuator");
+        if (auto problem = compare_response(actuator, direct, {p, m}, d.actuator.inputs, d.actuator.outputs, w, "actuator",
+                                            response_tolerance(d.actuator, s));
             !problem.empty())
             return problem + " (eq 35-37)";
 
@@ -288,9 +303,11 @@ std::string check_frequency_responses(const model::MagneticModel& model, const E
         closed.bottomRows(p) = fq * motion;
         closed.bottomRows(p).leftCols(m) += actuator.block(0, 0, p, m);
         if (auto problem = compare_response(response(*d.plant, s), closed, {p, m, p}, d.plant->inputs, d.plant->outputs, w,
-                                            "plant");
-            !problem.empty())
+                                            "plant", response_tolerance(*d.plant, s));
+            !problem.empty()) {
+            if (in_plant) *in_plant = true;
             return problem + " (the actuator closed with the rotor, M s^2 q = F + F_ext)";
+        }
     }
     return "";
 }
@@ -340,11 +357,72 @@ std::string dynamics_check_failure(const model::MagneticModel& model, const Elec
     return "";
 }
 
+namespace {
+
+double largest_modulus(const std::vector<cd>& poles) {
+    double r = 0.0;
+    for (const auto& p : poles) r = std::max(r, std::abs(p));
+    return r;
+}
+
+// The poles of a model as reported, or the reason they cannot be (empty when accurate).
+std::string pole_accuracy_problem(const MatrixXd& A, const std::string& what) {
+    const VerifiedEigenvalues v = verified_eigenvalues(A);
+    if (!v.finite) return what + " has entries beyond double precision";
+    if (v.accurate) return "";
+    const std::size_t w = v.worst;
+    return fmt::format("the poles of {} cannot be computed to {:g} of their modulus: near {} 1/s two eigensolvers on the "
+                       "balanced matrix (LAPACK, double; Eigen, long double) differ by {:.2g}",
+                       what, pole_relative_tolerance, complex_text(v.values[w]), v.error[w]);
+}
+
+}  // namespace
+
 void verify_dynamics(const model::MagneticModel& model, const ElectricalStage& stage) {
-    const std::string problem = dynamics_check_failure(model, stage);
-    if (problem.empty()) return;
-    throw SpecError(model.actuator.electrical->amplifier.where,
-                    "the dynamic model fails its independent check, so nothing is written: " + problem);
+    const auto& el = *model.actuator.electrical;
+    const auto& d = stage.dynamics;
+    auto internal = [&](const std::string& problem) {
+        return SpecError(el.amplifier.where, "the dynamic model fails its independent check, so nothing is written: " + problem);
+    };
+    if (auto problem = check_linearisation(model, stage); !problem.empty()) throw internal(problem);
+    if (auto problem = pole_accuracy_problem(d.actuator.A, "the actuator (amplifiers and coils)"); !problem.empty())
+        throw internal(problem);
+    // The rotor is the one thing the plant adds to the verified actuator: a
+    // plant that cannot be computed is one whose mass or inertia puts its
+    // dynamics beyond what double precision carries beside the actuator's.
+    auto plant_error = [&](const std::string& problem) {
+        return SpecError(el.plant->where,
+                         fmt::format("the rotor's mass or inertia puts the plant's poles at up to {:.3g} 1/s (the actuator's "
+                                     "reach {:.3g} 1/s), and the plant model cannot be computed to double precision: {}",
+                                     largest_modulus(d.plant_poles), largest_modulus(d.actuator_poles), problem));
+    };
+    bool in_plant = false;
+    if (auto problem = check_frequency_responses(model, stage, &in_plant); !problem.empty())
+        throw in_plant ? plant_error(problem) : internal(problem);
+    if (d.plant)
+        if (auto problem = pole_accuracy_problem(d.plant->A, "the plant"); !problem.empty()) throw plant_error(problem);
+    // A sample period the model cannot be held over in double precision: the
+    // zero-order hold of an unstable plant grows by e^(p T) in one sample.
+    auto sampling_error = [&](const std::string& problem) {
+        const double T = d.actuator_discrete ? d.actuator_discrete->sample_time : 0.0;
+        double fastest_growth = 0.0;
+        for (const auto* poles : {&d.actuator_poles, &d.plant_poles})
+            for (const auto& p : *poles) fastest_growth = std::max(fastest_growth, p.real());
+        const std::string growth =
+            fastest_growth > 0.0 ? fmt::format(" (its unstable pole at +{:.4g} 1/s grows by a factor 10^{:.3g} in one sample)",
+                                               fastest_growth, fastest_growth * T / std::log(10.0))
+                                 : std::string();
+        return SpecError(el.amplifier.where,
+                         fmt::format("'sample_rate' {:g} Hz: the zero-order hold of the model over one sample (T = {:g} s) "
+                                     "cannot be computed to double precision{}: {}",
+                                     1.0 / T, T, growth, problem));
+    };
+    if (d.actuator_discrete)
+        if (auto problem = check_discretisation(d.actuator, *d.actuator_discrete, "actuator"); !problem.empty())
+            throw sampling_error(problem);
+    if (d.plant && d.plant_discrete)
+        if (auto problem = check_discretisation(*d.plant, *d.plant_discrete, "plant"); !problem.empty())
+            throw sampling_error(problem);
 }
 
 }  // namespace ambc::solve

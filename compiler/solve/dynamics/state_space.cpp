@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "solve/dynamics/eigenvalues.hpp"
 #include "solve/nominal.hpp"
 
 namespace ambc::solve {
@@ -108,24 +109,7 @@ Rational to_rational(const ir::TransferFunction& tf) {
     return r;
 }
 
-std::vector<cd> poles(const Eigen::MatrixXd& A) {
-    std::vector<cd> result;
-    if (A.rows() == 0) return result;
-    Eigen::EigenSolver<Eigen::MatrixXd> solver(A, false);
-    const double scale = std::max(1.0, A.cwiseAbs().maxCoeff());
-    for (Eigen::Index i = 0; i < solver.eigenvalues().size(); ++i) {
-        cd v = solver.eigenvalues()(i);
-        // Round-off of a real eigenvalue shows up as a tiny imaginary part.
-        if (std::abs(v.imag()) <= 1e-12 * scale) v = {v.real(), 0.0};
-        if (std::abs(v.real()) <= 1e-12 * scale) v = {0.0, v.imag()};
-        result.push_back(v);
-    }
-    std::sort(result.begin(), result.end(), [](cd a, cd b) {
-        if (a.real() != b.real()) return a.real() < b.real();
-        return a.imag() < b.imag();
-    });
-    return result;
-}
+std::vector<cd> poles(const Eigen::MatrixXd& A) { return balanced_eigenvalues(A); }
 
 Eigen::MatrixXcd frequency_response(const StateSpace& m, cd s) {
     const auto n = m.A.rows();
@@ -164,6 +148,7 @@ DiscreteStateSpace tustin(const StateSpace& c, double T) {
         d.B = c.B;
         d.C = c.C;
         d.D = c.D;
+        d.delta = c.A;
         return d;
     }
     // With M = I − AT/2: A' = M⁻¹(I + AT/2), B' = M⁻¹ B T, C' = C M⁻¹,
@@ -176,6 +161,7 @@ DiscreteStateSpace tustin(const StateSpace& c, double T) {
     const Eigen::MatrixXd inverse = lu.inverse();
     d.C = c.C * inverse;
     d.D = c.D + c.C * lu.solve(c.B) * (T / 2);
+    d.delta = lu.solve(c.A);  // (A' − I)/T = M⁻¹ (I + AT/2 − M)/T
     return d;
 }
 
@@ -195,6 +181,15 @@ DiscreteStateSpace discretise(const StateSpace& c, double T) {
     d.C = c.C;
     d.D = c.D;
     d.sample_time = T;
+    if (n > 0) {
+        Eigen::MatrixXd integral = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+        integral.topLeftCorner(n, n) = c.A * T;
+        integral.topRightCorner(n, n) = Eigen::MatrixXd::Identity(n, n) * T;
+        const Eigen::MatrixXd gamma = Eigen::MatrixXd(integral.exp()).topRightCorner(n, n);  // ∫_0^T exp(Aτ) dτ
+        d.delta = c.A * gamma / T;
+    } else {
+        d.delta = c.A;
+    }
     return d;
 }
 

@@ -32,6 +32,11 @@ struct StateSpace {
 struct DiscreteStateSpace {
     Eigen::MatrixXd A, B, C, D;  // x[k+1] = A x[k] + B u[k], y[k] = C x[k] + D u[k] (zero-order hold)
     double sample_time = 0.0;    // [s]
+    // (A − I)/T, the delta-operator form, computed without the cancellation
+    // of A − I: at a fast sample rate A is I to within a few ulps, and the
+    // poles' distance from z = 1, all the information there is, would be lost
+    // (sample_rate 1e12 made a stable loop "UNSTABLE").
+    Eigen::MatrixXd delta;
 };
 
 // Observer canonical realisation of a proper SISO transfer function (of s, or
@@ -44,14 +49,16 @@ StateSpace realise(const Rational& tf);
 // vanishes at a root of the denominator).
 StateSpace realise_common(const std::vector<double>& denominator, const std::vector<std::vector<double>>& numerators);
 
-// Zero-order hold: exp([A B; 0 0] T) (Padé, scaling and squaring).
+// Zero-order hold: exp([A B; 0 0] T) (Padé, scaling and squaring); delta =
+// A Γ/T with Γ = ∫_0^T exp(A τ) dτ from the same exponential (exp([A I; 0 0] T)).
 DiscreteStateSpace discretise(const StateSpace& continuous, double sample_time);
 
-// Tustin (bilinear) s = (2/T)(z − 1)/(z + 1), without prewarping.
+// Tustin (bilinear) s = (2/T)(z − 1)/(z + 1), without prewarping; delta = M⁻¹ A
+// with M = I − A T/2.
 DiscreteStateSpace tustin(const StateSpace& continuous, double sample_time);
 
-// Eigenvalues, sorted by real part then imaginary part; round-off-sized real
-// or imaginary parts are zeroed.
+// Eigenvalues by LAPACK's balanced solver, sorted by real part then imaginary
+// part (unverified: solve/dynamics/eigenvalues.hpp verifies the ones reported).
 std::vector<std::complex<double>> poles(const Eigen::MatrixXd& A);
 
 // C (sI − A)⁻¹ B + D at one s (for a sampled model, pass z as s).
