@@ -98,8 +98,8 @@ inline constexpr ambc::Matrix<T, dof_count, circuit_count> Ki = {{
 // Negative stiffness: F = Ki i - Kx q [N/m].
 template <typename T = double>
 inline constexpr ambc::Matrix<T, dof_count, dof_count> Kx = {{
-    {{T(-547012.7363582057), T(-0.0)}},
-    {{T(-0.0), T(-547012.7363582057)}}
+    {{T(-547012.7363582057), T(0.0)}},
+    {{T(0.0), T(-547012.7363582057)}}
 }};
 
 // Amplifiers and coils: dx/dt = A x + B u, y = C x + D u.

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <vector>
 
+#include "ir/constant_value.hpp"
 #include "solve/nominal.hpp"
 
 namespace ambc::solve {
@@ -11,7 +12,28 @@ namespace {
 
 using GiNaC::ex;
 
-double number(const ex& e, const GiNaC::exmap& at) { return to_double(e.subs(at)); }
+// An entry of E, K_i or K_x at the operating point: its working-precision
+// value (to_double), except that an exact zero the symbols do not show (the
+// cross stiffness of a symmetric ring is a sum of terms in cos(22.5 deg) that
+// cancel) is 0. Evaluated at 30 digits such a zero leaves round-off of about
+// 1e-30 of its terms, whose digits depended on the order GiNaC added them in,
+// an order of hashes that changes from run to run: the Kx of one spec differed
+// in every run (issue 24). The rule (for L too): an entry whose value shrinks by ten orders
+// or more when evaluated again at twice the precision is round-off of zero, and
+// is 0. A genuine value keeps its leading digits at both precisions.
+double number(const ex& e, const GiNaC::exmap& at) {
+    const ex value = e.subs(at);
+    const double working = to_double(value);
+    if (working == 0.0) return 0.0;
+    double twice = 0.0;
+    {
+        const ir::DigitsGuard digits(2 * ir::working_digits);
+        const ex evaluated = GiNaC::evalf(value);
+        if (!GiNaC::is_a<GiNaC::numeric>(evaluated)) return working;
+        twice = GiNaC::ex_to<GiNaC::numeric>(evaluated).real().to_double();
+    }
+    return std::abs(twice) <= 1e-10 * std::abs(working) ? 0.0 : working;
+}
 
 }  // namespace
 
@@ -23,7 +45,10 @@ ElectricalNumbers evaluate_electrical(const model::MagneticModel& model, const m
 
     e.bias.resize(ms);
     for (Eigen::Index c = 0; c < ms; ++c) e.bias(c) = number(el.circuit_currents[static_cast<std::size_t>(c)], at);
-    e.L = to_double(el.inductance_exact, {});
+    e.L.resize(ms, ms);
+    for (Eigen::Index r = 0; r < ms; ++r)
+        for (Eigen::Index c = 0; c < ms; ++c)
+            e.L(r, c) = number(el.inductance_exact(static_cast<unsigned>(r), static_cast<unsigned>(c)), {});
     e.L = (0.5 * (e.L + e.L.transpose())).eval();  // symmetric exactly; this only removes last-bit noise
     e.R = Eigen::MatrixXd::Zero(ms, ms);
     for (Eigen::Index c = 0; c < ms; ++c) e.R(c, c) = to_double(el.circuit_resistance[static_cast<std::size_t>(c)]);
@@ -41,7 +66,7 @@ ElectricalNumbers evaluate_electrical(const model::MagneticModel& model, const m
         }
         for (std::size_t l = 0; l < p; ++l)
             e.Kx(K, static_cast<Eigen::Index>(l)) =
-                -number(el.force[k].diff(GiNaC::ex_to<GiNaC::symbol>(model.position[l])), at);
+                0.0 - number(el.force[k].diff(GiNaC::ex_to<GiNaC::symbol>(model.position[l])), at);
     }
 
     // Î -> I_s: K = C T, and C's columns (disjoint ±1 patterns) are orthogonal.
