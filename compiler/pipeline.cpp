@@ -57,7 +57,7 @@ Compilation compile_spec_file(const std::string& path, Progress* progress) {
     return compile_actuator(actuator, progress);
 }
 
-model::MagneticModel check_actuator(const ir::Actuator& actuator, Progress* progress) {
+model::MagneticModel check_actuator(const ir::Actuator& actuator, Progress* progress, std::vector<Diagnostic>* warnings) {
     model::MagneticModel model;
     {
         ProgressStage stage(progress, actuator.name, "deriving the model");
@@ -73,7 +73,9 @@ model::MagneticModel check_actuator(const ir::Actuator& actuator, Progress* prog
     // needs) is a fault of the spec: `check` must refuse it as `compile` does.
     if (model.actuator.electrical) {
         ProgressStage stage(progress, actuator.name, "deriving the amplifier and actuator dynamics");
-        (void)derive_electrical_stage(model);
+        const auto electrical = derive_electrical_stage(model);
+        if (warnings && electrical && electrical->closed_loop)
+            warnings->insert(warnings->end(), electrical->closed_loop->warnings.begin(), electrical->closed_loop->warnings.end());
     }
     return model;
 }
@@ -109,6 +111,8 @@ Compilation compile_actuator(const ir::Actuator& actuator, Progress* progress) {
     if (c.model.actuator.electrical) {
         ProgressStage stage(progress, name, "deriving the amplifier and actuator dynamics");
         c.electrical = derive_electrical_stage(c.model);
+        if (c.electrical->closed_loop)
+            c.warnings.insert(c.warnings.end(), c.electrical->closed_loop->warnings.begin(), c.electrical->closed_loop->warnings.end());
     }
     if (c.model.actuator.power_optimal) {
         ProgressStage stage(progress, name, "building the power-optimal inverse table");

@@ -30,6 +30,9 @@ struct Compilation {
     // Solved when the spec has iron.saturation or asks for a linearization.
     std::optional<solve::LinearizationResult> linearization;
     std::optional<solve::PowerOptimalSolution> power_optimal;  // when the spec asks for `inverse: power_optimal`
+    // What the solve found that does not stop the compile (an unstable closed
+    // loop): the driver prints them, file:line:col: warning: ...
+    std::vector<Diagnostic> warnings;
 };
 
 // The electrical stage of a derived model (nullopt without an amplifier).
@@ -51,7 +54,10 @@ Compilation compile_actuator(const ir::Actuator& actuator, Progress* progress = 
 // what only solving can find (a listed failure set that cannot be
 // linearized, a power-optimal table short of its accuracy) is left to compile.
 // Throws SpecError.
-model::MagneticModel check_actuator(const ir::Actuator& actuator, Progress* progress = nullptr);
+// `warnings` (may be null) receives what the checks found that does not stop
+// the compile, as Compilation::warnings.
+model::MagneticModel check_actuator(const ir::Actuator& actuator, Progress* progress = nullptr,
+                                    std::vector<Diagnostic>* warnings = nullptr);
 
 // The JSON report: the base model's keys, then each later stage's (docs/report.md).
 nlohmann::ordered_json report_json(const Compilation& compilation);

@@ -332,7 +332,9 @@ int run(CLI::App& app, int argc, char** argv) {
     }
     if (check->parsed()) {
         for (const auto& a : actuators) {
-            const auto model = ambc::check_actuator(a, progress);
+            std::vector<ambc::Diagnostic> warnings;
+            const auto model = ambc::check_actuator(a, progress, &warnings);
+            for (const auto& warning : warnings) std::cerr << warning.str() << "\n";
             if (verbosity != Verbosity::quiet)
                 out.write(fmt::format("{}: ok: {}, {}\n", a.spec_file, counts_text(model), counted(model.dof_count, "dof")));
         }
@@ -343,6 +345,8 @@ int run(CLI::App& app, int argc, char** argv) {
     // Compile every spec before writing anything: one bad spec leaves no output.
     std::vector<ambc::Compilation> compilations;
     for (const auto& a : actuators) compilations.push_back(ambc::compile_actuator(a, progress));
+    for (const auto& c : compilations)
+        for (const auto& warning : c.warnings) std::cerr << warning.str() << "\n";
 
     if (fem->parsed()) {
         const auto& c = compilations.front();

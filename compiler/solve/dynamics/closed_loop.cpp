@@ -558,6 +558,12 @@ ClosedLoopAnalysis analyse_closed_loop(const model::MagneticModel& model, const 
             a.sampled = analyse(parts(band_limited, m, nullptr, &d, a.distribution), "K_x G_x(s)", a.commands, where);
         }
     }
+    for (const ClosedLoopModel* loop : {&a.band_limited, a.sampled ? &*a.sampled : nullptr}) {
+        if (loop == nullptr || loop->stable) continue;
+        const std::string domain =
+            loop->discrete ? fmt::format("sampled at {:g} Hz", 1.0 / loop->sample_time) : std::string("continuous");
+        a.warnings.push_back({where, fmt::format("the closed loop ({}, {}) is {}", loop->stiffness, domain, loop->statement), true});
+    }
     return a;
 }
 

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "ir/diagnostics.hpp"
 #include "solve/dynamics/state_space.hpp"
 
 namespace ambc::model {
@@ -105,6 +106,10 @@ struct ClosedLoopAnalysis {
     ClosedLoopModel band_limited;      // K_x G_x(s): the model as derived
     ClosedLoopModel static_stiffness;  // static K_x (E = 0)
     std::optional<ClosedLoopModel> sampled;  // continuous controller by Tustin, plant by zero-order hold
+    // At the spec's `controller`, one per unstable loop a designer builds:
+    // the model as derived and the loop as firmware runs it (the static-K_x
+    // model is the paper's comparison, unstable by design in its example).
+    std::vector<Diagnostic> warnings;
 };
 
 // Throws SpecError (at the controller) for a controller that cannot be
