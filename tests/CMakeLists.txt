@@ -6,9 +6,12 @@ file(GLOB AMBC_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/u
 add_executable(ambc_unit_tests ${AMBC_UNIT_TEST_SOURCES})
 target_link_libraries(ambc_unit_tests PRIVATE ambc_compiler GTest::gtest_main)
 target_precompile_headers(ambc_unit_tests PRIVATE ${AMBC_PRECOMPILED_HEADERS} <gtest/gtest.h>)
+# GNU Octave solves the closed-loop tests' own loops (test_closed_loop.cpp).
+find_program(AMBC_OCTAVE NAMES octave-cli octave)
 target_compile_definitions(ambc_unit_tests PRIVATE
   AMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  AMBC_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  AMBC_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  AMBC_OCTAVE="${AMBC_OCTAVE}")
 gtest_discover_tests(ambc_unit_tests DISCOVERY_TIMEOUT 60)
 
 # The specs are specs/*.yaml: a spec added there is compiled, golden-checked
@@ -134,7 +137,6 @@ add_dependencies(ambc_roundtrip_tests roundtrip_headers)
 target_include_directories(ambc_roundtrip_tests PRIVATE ${AMBC_ROUNDTRIP_DIR})
 target_link_libraries(ambc_roundtrip_tests PRIVATE ambc_compiler ambc::runtime GTest::gtest_main)
 # GNU Octave runs the emitted <name>_dynamics.m files (OctaveFunction test, about 1 s).
-find_program(AMBC_OCTAVE NAMES octave-cli octave)
 target_compile_definitions(ambc_roundtrip_tests PRIVATE AMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" AMBC_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   AMBC_ROUNDTRIP_DIR="${AMBC_ROUNDTRIP_DIR}" AMBC_OCTAVE="${AMBC_OCTAVE}")
 set_source_files_properties(roundtrip/float_variant.cpp roundtrip/dynamics_float.cpp roundtrip/power_optimal_roundtrip.cpp

@@ -517,19 +517,19 @@ ClosedLoopAnalysis analyse_closed_loop(const model::MagneticModel& model, const 
     if (el.amplifier.sample_rate) T = 1.0 / to_double(*el.amplifier.sample_rate);
     const StateSpace k = realise_controller(c);
     a.discrete_controller = c.domain == ir::ControllerDomain::discrete;
-    // The controller's own poles first: a realisation whose poles its double
-    // coefficients do not fix (a root repeated k times moves by about
-    // 1e-16^(1/k) of its size when a coefficient is rounded) is not the law
-    // the spec wrote, for the loop or for firmware.
-    if (const VerifiedEigenvalues own = verified_eigenvalues(k.A); !own.accurate) {
-        const std::size_t w = own.worst;
-        throw SpecError(c.where, fmt::format("the controller's poles (the roots of its denominator) cannot be computed to "
-                                             "{:g} of their modulus from its coefficients in double precision: near {}{} two "
-                                             "eigensolvers (LAPACK, double; Eigen, long double) differ by {:.2g}, as they do "
-                                             "at a root repeated many times",
-                                             pole_relative_tolerance, a.discrete_controller ? "z = " : "s = ",
-                                             complex_text(own.values[w], 6), own.error[w]));
-    }
+    // The law as the spec wrote it: a denominator whose double coefficients do
+    // not fix its value (a root repeated many times) is another law, in the
+    // loop and in firmware (solve/dynamics/controller_realisation.hpp).
+    if (const DenominatorConditioning kappa = denominator_conditioning(c);
+        kappa.worst * std::numeric_limits<double>::epsilon() > pole_relative_tolerance)
+        throw SpecError(c.where, fmt::format("the controller's denominator{} cannot be represented in double precision: "
+                                             "evaluated from its rounded coefficients at {} it loses a factor {:.2g} of accuracy "
+                                             "(more than 1e-08 of its value), as a root repeated many times makes it; write "
+                                             "the law with fewer repeated factors",
+                                             c.matrix.size() > 1 ? fmt::format(" (row {})", kappa.row + 1) : std::string(),
+                                             a.discrete_controller ? fmt::format("z = exp({:.3g}j)", kappa.frequency)
+                                                                   : fmt::format("{:.4g} Hz", kappa.frequency / two_pi),
+                                             kappa.worst));
     if (a.discrete_controller) {
         DiscreteStateSpace d{k.A, k.B, k.C, k.D, *T, (k.A - MatrixXd::Identity(k.A.rows(), k.A.cols())) / *T};
         a.controller_discrete = d;

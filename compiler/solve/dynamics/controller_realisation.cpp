@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <complex>
+
 #include "solve/nominal.hpp"
 
 namespace ambc::solve {
@@ -42,6 +45,36 @@ StateSpace realise_row(const std::vector<ir::TransferFunction>& row, std::size_t
 }
 
 }  // namespace
+
+DenominatorConditioning denominator_conditioning(const ir::Controller& c) {
+    DenominatorConditioning result;
+    const bool in_z = c.domain == ir::ControllerDomain::discrete;
+    for (std::size_t r = 0; r < c.matrix.size(); ++r) {
+        const GiNaC::symbol x("x");
+        const ir::RowDenominator denominator = ir::row_common_denominator(c.matrix[r], x);
+        if (denominator.all_zero || !denominator.common) continue;
+        const std::vector<double> d = coefficients(*denominator.common, x);
+        for (int i = 0; i <= 280; ++i) {  // 20 a decade
+            const double w = in_z ? 3.14159265358979323846 * std::pow(10.0, -7.0 + i / 40.0) : std::pow(10.0, -4.0 + i / 20.0);
+            if (in_z && w > 3.14159265358979323846) break;
+            const std::complex<double> at = in_z ? std::polar(1.0, w) : std::complex<double>(0.0, w);
+            std::complex<double> value = 0.0;
+            double size = 0.0, power = 1.0;
+            for (std::size_t k = d.size(); k-- > 0;) value = value * at + d[k];
+            for (double coefficient : d) {
+                size += std::abs(coefficient) * power;
+                power *= std::abs(at);
+            }
+            const double kappa = size / std::abs(value);
+            if (!(kappa <= result.worst)) {
+                result.worst = kappa;
+                result.frequency = w;
+                result.row = r;
+            }
+        }
+    }
+    return result;
+}
 
 StateSpace realise_controller(const ir::Controller& c) {
     std::vector<StateSpace> rows;

@@ -278,7 +278,7 @@ ActuatorDynamics build_dynamics(const model::MagneticModel& model, const Electri
     for (const auto& dof : dofs) s.inputs.push_back("d" + dof.name + "/dt");
     for (const auto& dof : dofs) s.outputs.push_back("F_" + dof.name);
     for (Eigen::Index c = 0; c < m; ++c) s.outputs.push_back("I" + std::to_string(c + 1));
-    d.actuator_poles = verified_eigenvalues(s.A).values;  // their accuracy: verify_dynamics
+    d.actuator_poles = verified_eigenvalues(s.A).values_zeroed();  // their accuracy: verify_dynamics
 
     if (el.plant) {
         Eigen::VectorXd inertia(p);
@@ -320,7 +320,7 @@ ActuatorDynamics build_dynamics(const model::MagneticModel& model, const Electri
         for (const auto& dof : dofs) pl.outputs.push_back(dof.name);
         for (Eigen::Index c = 0; c < m; ++c) pl.outputs.push_back("I" + std::to_string(c + 1));
         for (const auto& dof : dofs) pl.outputs.push_back("F_" + dof.name);
-        d.plant_poles = verified_eigenvalues(pl.A).values;
+        d.plant_poles = verified_eigenvalues(pl.A).values_zeroed();
         d.plant = std::move(pl);
     }
 

@@ -369,8 +369,14 @@ double largest_modulus(const std::vector<cd>& poles) {
 std::string pole_accuracy_problem(const MatrixXd& A, const std::string& what) {
     const VerifiedEigenvalues v = verified_eigenvalues(A);
     if (!v.finite) return what + " has entries beyond double precision";
-    if (v.accurate) return "";
-    const std::size_t w = v.worst;
+    if (v.accurate_or_zero()) return "";
+    std::size_t w = 0;
+    double worst = -1.0;
+    for (std::size_t i = 0; i < v.values.size(); ++i)
+        if (std::abs(v.values[i]) > v.error[i] && v.error[i] / v.allowance(i) > worst) {
+            worst = v.error[i] / v.allowance(i);
+            w = i;
+        }
     return fmt::format("the poles of {} cannot be computed to {:g} of their modulus: near {} 1/s two eigensolvers on the "
                        "balanced matrix (LAPACK, double; Eigen, long double) differ by {:.2g}",
                        what, pole_relative_tolerance, complex_text(v.values[w]), v.error[w]);

@@ -77,6 +77,21 @@ double VerifiedEigenvalues::allowance(std::size_t i) const {
     return relative_tolerance * std::abs(values[i]) + absolute_floor * balanced_norm;
 }
 
+std::vector<cd> VerifiedEigenvalues::values_zeroed() const {
+    std::vector<cd> v = values;
+    for (std::size_t i = 0; i < v.size(); ++i)
+        if (std::abs(v[i]) <= error[i]) v[i] = 0.0;
+    sort_values(v);
+    return v;
+}
+
+bool VerifiedEigenvalues::accurate_or_zero() const {
+    if (!finite) return false;
+    for (std::size_t i = 0; i < values.size(); ++i)
+        if (!(error[i] <= allowance(i)) && !(std::abs(values[i]) <= error[i])) return false;
+    return true;
+}
+
 std::vector<cd> balanced_eigenvalues(const MatrixXd& A) {
     if (A.rows() == 0) return {};
     if (!A.allFinite()) return {};

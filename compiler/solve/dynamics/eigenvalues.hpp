@@ -39,6 +39,13 @@ struct VerifiedEigenvalues {
     bool accurate = true;
     std::size_t worst = 0;  // the value whose error is largest against its allowance
     [[nodiscard]] double allowance(std::size_t i) const;
+    // For models without a verdict (the actuator, the plant): a value whose
+    // modulus is within its error is 0 (the rotor's double integrator along a
+    // dof without negative stiffness is a Jordan block at 0, whose computed
+    // values scatter by sqrt(eps ||A||)); the others as they are.
+    [[nodiscard]] std::vector<std::complex<double>> values_zeroed() const;
+    // Every value within its allowance, or within its error of 0 (values_zeroed).
+    [[nodiscard]] bool accurate_or_zero() const;
     double relative_tolerance = 0.0, absolute_floor = 0.0;
 };
 
