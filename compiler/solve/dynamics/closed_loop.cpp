@@ -70,14 +70,18 @@ MatrixXd spectral_matrix(const LoopParts& l, const VectorXd& kappa) {
     return A;
 }
 
-// A spectral value as a pole: itself (continuous), or z = 1 + T μ.
+// A sampled loop's spectral value as its pole in z: z = 1 + T μ.
 cd z_of(cd mu, double T) { return 1.0 + T * mu; }
 
 // ln(z)/T for z = 1 + w, w = T μ, without forming 1 + w: log1p of the
 // modulus squared, |1 + w|² − 1 = 2 Re w + |w|².
+// Far from z = 1 (|z|² < 1/2) there is nothing to cancel and z itself is used:
+// log1p(−1 + 6e-19) would be −inf for the z ≈ −8e-10 of an eddy-lag pole at
+// 4.5e8 1/s sampled at 20 kHz.
 cd s_of_delta(cd mu, double T) {
     const cd w = T * mu;
     const double grow = 2.0 * w.real() + std::norm(w);
+    if (grow < -0.5) return std::log(1.0 + w) / T;
     return cd(0.5 * std::log1p(grow), std::atan2(w.imag(), 1.0 + w.real())) / T;
 }
 
@@ -352,6 +356,12 @@ ClosedLoopModel analyse(const LoopParts& l, const std::string& stiffness, const 
                                                l.discrete ? fmt::format(" (z = {})", complex_text(z_of(value, T), 12)) : std::string(),
                                                std::abs(margin), error));
         const cd s = s_of(value);
+        // A pole at z = 0 (to within its error) has no s-plane image, and the
+        // report's poles are ln(z)/T: say so rather than print -inf.
+        if (!std::isfinite(s.real()) || !std::isfinite(s.imag()) || (l.discrete && std::abs(z_of(value, T)) <= error))
+            throw SpecError(where, fmt::format("{} has a pole at z = {} (within its error {:.2g} of 0), which has no "
+                                               "s-plane equivalent ln(z)/T to report",
+                                               name, complex_text(z_of(value, T), 6), error));
         if (l.discrete) m.z_poles.push_back(z_of(value, T));
         m.poles.push_back(s);
         const double magnitude = std::abs(s);
