@@ -150,14 +150,16 @@ endif()
 expect_nothing_left("gmsh hangs")
 
 # ---- SIGTERM and SIGINT while gmsh runs: ambc ends by the signal, nothing stays ----
-# (env --default-signal: a background job of sh starts with SIGINT ignored)
+# (env --default-signal: a background job of sh starts with SIGINT ignored; the
+# pid file is read through cat, so that its absence counts 0 lines and does
+# not end the wait at once, as `wc -l < missing` did when the machine was slow)
 foreach(signal TERM INT)
   execute_process(COMMAND sh -c "
-      env --default-signal=INT TMPDIR='${WORK_DIR}/tmp' PATH='${WORK_DIR}/fake:$PATH' FAKE_GMSH=hang \
+      env --default-signal=INT TMPDIR='${WORK_DIR}/tmp' PATH=\"${WORK_DIR}/fake:$PATH\" FAKE_GMSH=hang \
         '${AMBC}' fem '${spec}' --small -j 2 -o '${WORK_DIR}/never' 2>/dev/null &
       ambc=$!
       n=0
-      while [ $n -lt 300 ] && [ \"$(wc -l < '${WORK_DIR}/fake/pids' 2>/dev/null)\" -lt 4 ]; do sleep 0.1; n=$((n+1)); done
+      while [ $n -lt 300 ] && [ \"$(cat '${WORK_DIR}/fake/pids' 2>/dev/null | wc -l)\" -lt 4 ]; do sleep 0.1; n=$((n+1)); done
       kill -${signal} $ambc
       wait $ambc
       echo \"status $?\""
