@@ -17,7 +17,7 @@
 // A child process must not inherit the blocked mask (it would ignore
 // SIGTERM): solver_process.cpp spawns with the mask cleared.
 // SIGKILL cannot be caught; what it leaves, the next run removes where it can
-// prove the leftovers are ambc's (emit/output_writer.hpp).
+// prove the leftovers are ambc's (emit/io/output_writer.hpp).
 #pragma once
 
 #include <functional>

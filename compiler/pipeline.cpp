@@ -4,11 +4,11 @@
 
 #include <stdexcept>
 
-#include "emit/dynamics_emitter.hpp"
-#include "emit/bias_emitter.hpp"
-#include "emit/json_report.hpp"
-#include "emit/output_plan.hpp"
-#include "emit/power_optimal_emitter.hpp"
+#include "emit/targets/dynamics_emitter.hpp"
+#include "emit/targets/bias_emitter.hpp"
+#include "emit/report/json_report.hpp"
+#include "emit/io/output_plan.hpp"
+#include "emit/targets/power_optimal_emitter.hpp"
 #include "solve/degeneracy.hpp"
 #include "solve/dynamics/dynamics_check.hpp"
 #include "frontend/spec_reader.hpp"

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "emit/header_emitter.hpp"
+#include "emit/targets/header_emitter.hpp"
 #include "model/electrical_model.hpp"
 #include "model/magnetic_model.hpp"
 #include "solve/dynamics/dynamics.hpp"

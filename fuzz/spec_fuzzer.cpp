@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <string>
 
-#include "emit/header_emitter.hpp"
-#include "emit/output_plan.hpp"
+#include "emit/targets/header_emitter.hpp"
+#include "emit/io/output_plan.hpp"
 #include "ir/diagnostics.hpp"
 #include "model/magnetic_model.hpp"
 #include "pipeline.hpp"

@@ -7,8 +7,8 @@
 #include <cmath>
 
 #include "ambc_version.hpp"
-#include "emit/template_renderer.hpp"
-#include "emit/text_escape.hpp"
+#include "emit/codegen/template_renderer.hpp"
+#include "emit/codegen/text_escape.hpp"
 #include "solve/nominal.hpp"
 
 namespace ambc::fem {

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "emit/gnuplot.hpp"
+#include "emit/report/gnuplot.hpp"
 #include "fem/cross_section.hpp"
 #include "fem/solver_process.hpp"
 #include "pipeline.hpp"

@@ -436,7 +436,7 @@ std::vector<char32_t> code_points(std::string_view s) {
 //  - ?? starts every trigraph, and ??/ is a backslash to a C compiler or a
 //    C++ one before C++17 or with -trigraphs: at a line's end, a splice.
 //  - /* and */ open and close block comments (C, C++, gmsh, GetDP).
-// emit/text_escape.cpp refuses the same in every comment it writes (as an
+// emit/codegen/text_escape.cpp refuses the same in every comment it writes (as an
 // internal error: this check comes first); tests/unit/test_text_escape.cpp
 // holds the two together.
 std::optional<std::string> comment_text_problem(std::string_view text) {

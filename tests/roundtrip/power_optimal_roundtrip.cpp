@@ -147,7 +147,7 @@ TEST(PowerOptimalRoundTrip, FluxLimitedEightPoleReachesItsCapacityWithinATenthOf
 }
 
 // The base header's coil_currents() and independent_currents() write
-// K_coils out over its nonzero entries (emit/header_emitter.cpp): the same
+// K_coils out over its nonzero entries (emit/targets/header_emitter.cpp): the same
 // numbers as the dense product with the header's K_coils, bit for bit (no
 // contraction to fused multiply-adds: -ffp-contract=off, as ambc builds), for
 // a Gram-Schmidt K_coils (radial8_power) and a selection with a failed coil

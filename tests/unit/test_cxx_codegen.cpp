@@ -1,4 +1,4 @@
-// emit/cxx_codegen and emit/canonical_printer: deterministic text, exact
+// emit/codegen/cxx_codegen and emit/codegen/canonical_printer: deterministic text, exact
 // canonical maths, common subexpressions, constant folding, and emitted C++
 // that a real compiler accepts and that computes what GiNaC computes.
 #include <gtest/gtest.h>
@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "emit/canonical_printer.hpp"
-#include "emit/cxx_codegen.hpp"
+#include "emit/codegen/canonical_printer.hpp"
+#include "emit/codegen/cxx_codegen.hpp"
 
 namespace {
 

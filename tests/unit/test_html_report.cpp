@@ -11,7 +11,7 @@
 #include <regex>
 #include <string>
 
-#include "emit/html_report.hpp"
+#include "emit/report/html_report.hpp"
 
 namespace {
 

@@ -1,6 +1,6 @@
 // Files ambc writes one by one (`ambc fem`'s, `report --html`) carry a
 // fingerprint of their content, the proof that a later run may replace them
-// (emit/output_writer.hpp): ambc's own unchanged file is replaced, anything
+// (emit/io/output_writer.hpp): ambc's own unchanged file is replaced, anything
 // else there is refused and left as it was (issue 24: a user's model.geo was
 // replaced silently).
 #include <gtest/gtest.h>
@@ -12,7 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "emit/output_writer.hpp"
+#include "emit/io/output_writer.hpp"
 
 namespace {
 

@@ -4,7 +4,7 @@
 
 #include <stdexcept>
 
-#include "emit/template_renderer.hpp"
+#include "emit/codegen/template_renderer.hpp"
 
 namespace {
 

@@ -1,5 +1,5 @@
 // Text from a spec on its way into other tools' languages (issue 24): the
-// escapes of emit/text_escape.hpp for each language and place, the
+// escapes of emit/codegen/text_escape.hpp for each language and place, the
 // renderer's choice of place from a template's text, the front end refusing
 // what no comment can carry (and nothing a comment can), and the tools
 // themselves reading the escaped text back: gnuplot and the shell here, the
@@ -18,8 +18,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "emit/template_renderer.hpp"
-#include "emit/text_escape.hpp"
+#include "emit/codegen/template_renderer.hpp"
+#include "emit/codegen/text_escape.hpp"
 #include "fem/cross_section.hpp"
 #include "frontend/spec_reader.hpp"
 #include "ir/diagnostics.hpp"

@@ -2,7 +2,7 @@
 // the amplifiers drive): the coil currents' bias part c0·W_0 and gains W_k/c0,
 // and the element flux densities B = S V K W [c0; F/c0] (eq 38-39) that the
 // saturating inverse of the generated header checks. Computed here so that
-// emit/bias_emitter only formats.
+// emit/targets/bias_emitter only formats.
 #pragma once
 
 #include <Eigen/Dense>

@@ -2,7 +2,7 @@
 // constexpr Hermite table and currents_optimal(force), on top of the base header.
 #pragma once
 
-#include "emit/header_emitter.hpp"
+#include "emit/targets/header_emitter.hpp"
 #include "solve/power_optimal/power_optimal_inverse.hpp"
 
 namespace ambc::emit {

@@ -1,14 +1,14 @@
-#include "emit/json_report.hpp"
+#include "emit/report/json_report.hpp"
 
 #include <algorithm>
 
 #include "ambc_version.hpp"
-#include "emit/bias_report.hpp"
-#include "emit/canonical_printer.hpp"
-#include "emit/dynamics_emitter.hpp"
-#include "emit/json_values.hpp"
-#include "emit/power_optimal_json.hpp"
-#include "emit/text_escape.hpp"
+#include "emit/report/bias_report.hpp"
+#include "emit/codegen/canonical_printer.hpp"
+#include "emit/targets/dynamics_emitter.hpp"
+#include "emit/report/json_values.hpp"
+#include "emit/report/power_optimal_json.hpp"
+#include "emit/codegen/text_escape.hpp"
 
 namespace ambc::emit {
 

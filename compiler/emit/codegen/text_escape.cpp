@@ -1,4 +1,4 @@
-#include "emit/text_escape.hpp"
+#include "emit/codegen/text_escape.hpp"
 
 #include <array>
 #include <cstdio>
@@ -211,7 +211,7 @@ Language language_of_template(std::string_view name) {
     if (ends_with(name, ".pro.mustache")) return Language::getdp;
     if (ends_with(name, ".html.mustache")) return Language::html;
     throw std::logic_error("template " + std::string(name) +
-                           ": no language for its kind of file (its escapes belong in emit/text_escape.cpp)");
+                           ": no language for its kind of file (its escapes belong in emit/codegen/text_escape.cpp)");
 }
 
 std::string escape(Language language, Place place, std::string_view value) {

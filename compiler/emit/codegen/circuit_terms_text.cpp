@@ -1,4 +1,4 @@
-#include "emit/circuit_terms_text.hpp"
+#include "emit/codegen/circuit_terms_text.hpp"
 
 #include <fmt/format.h>
 

@@ -15,9 +15,9 @@ namespace ambc::emit {
 // Keys keep their insertion order so the printed report is deterministic.
 // What the later stages solved, each absent when the spec did not ask for it.
 struct ReportInputs {
-    const solve::LinearizationResult* linearization = nullptr;  // adds "linearization" (emit/bias_report.hpp)
-    const solve::ElectricalStage* electrical = nullptr;          // adds the dynamic model's keys (emit/dynamics_emitter.hpp)
-    const solve::PowerOptimalSolution* power_optimal = nullptr;  // adds "power_optimal" (emit/power_optimal_json.hpp)
+    const solve::LinearizationResult* linearization = nullptr;  // adds "linearization" (emit/report/bias_report.hpp)
+    const solve::ElectricalStage* electrical = nullptr;          // adds the dynamic model's keys (emit/targets/dynamics_emitter.hpp)
+    const solve::PowerOptimalSolution* power_optimal = nullptr;  // adds "power_optimal" (emit/report/power_optimal_json.hpp)
 };
 
 nlohmann::ordered_json json_report(const model::MagneticModel& model, const solve::NominalModel& nominal,

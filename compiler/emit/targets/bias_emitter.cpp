@@ -1,4 +1,4 @@
-#include "emit/bias_emitter.hpp"
+#include "emit/targets/bias_emitter.hpp"
 
 #include <fmt/format.h>
 
@@ -6,10 +6,10 @@
 #include <map>
 
 #include "ambc_version.hpp"
-#include "emit/cxx_codegen.hpp"
-#include "emit/cxx_literals.hpp"
-#include "emit/template_renderer.hpp"
-#include "emit/text_escape.hpp"
+#include "emit/codegen/cxx_codegen.hpp"
+#include "emit/codegen/cxx_literals.hpp"
+#include "emit/codegen/template_renderer.hpp"
+#include "emit/codegen/text_escape.hpp"
 #include "model/linearization_equations.hpp"
 #include "solve/bias/bias_bank.hpp"
 

@@ -1,4 +1,4 @@
-#include "emit/header_emitter.hpp"
+#include "emit/targets/header_emitter.hpp"
 
 #include <fmt/format.h>
 
@@ -8,13 +8,13 @@
 #include <set>
 
 #include "ambc_version.hpp"
-#include "emit/canonical_printer.hpp"
-#include "emit/circuit_terms_text.hpp"
-#include "emit/cxx_codegen.hpp"
-#include "emit/cxx_literals.hpp"
-#include "emit/output_plan.hpp"
-#include "emit/template_renderer.hpp"
-#include "emit/text_escape.hpp"
+#include "emit/codegen/canonical_printer.hpp"
+#include "emit/codegen/circuit_terms_text.hpp"
+#include "emit/codegen/cxx_codegen.hpp"
+#include "emit/codegen/cxx_literals.hpp"
+#include "emit/io/output_plan.hpp"
+#include "emit/codegen/template_renderer.hpp"
+#include "emit/codegen/text_escape.hpp"
 #include "model/staged_model.hpp"
 
 namespace ambc::emit {

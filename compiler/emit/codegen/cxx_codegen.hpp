@@ -1,7 +1,7 @@
 // GiNaC expressions -> straight-line C++ with common-subexpression elimination.
 //
 // The text is a function of the mathematics only: operands follow the
-// canonical order of emit/canonical_order.hpp and temporaries are numbered in
+// canonical order of emit/codegen/canonical_order.hpp and temporaries are numbered in
 // the order they are emitted, so the same expressions give byte-identical
 // code whatever GiNaC's internal operand order, symbol objects or addresses.
 //

@@ -1,4 +1,4 @@
-#include "emit/html_report.hpp"
+#include "emit/report/html_report.hpp"
 
 #include <fmt/format.h>
 
@@ -7,9 +7,9 @@
 #include <map>
 
 #include "ambc_version.hpp"
-#include "emit/gnuplot.hpp"
-#include "emit/template_renderer.hpp"
-#include "emit/text_escape.hpp"
+#include "emit/report/gnuplot.hpp"
+#include "emit/codegen/template_renderer.hpp"
+#include "emit/codegen/text_escape.hpp"
 
 namespace ambc::emit {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "emit/cxx_codegen.hpp"
+#include "emit/codegen/cxx_codegen.hpp"
 
 namespace ambc::emit {
 

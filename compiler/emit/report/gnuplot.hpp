@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "emit/text_escape.hpp"  // escape_html
+#include "emit/codegen/text_escape.hpp"  // escape_html
 
 namespace ambc::emit {
 

@@ -6,7 +6,7 @@
 // from its name (header.hpp.mustache: C++; see text::language_of_template),
 // the template's text is followed in that language to find each {{value}}'s
 // place (code, comment or string), and the value goes through that place's
-// escape (emit/text_escape.hpp): a string gets its \" and \\, a comment
+// escape (emit/codegen/text_escape.hpp): a string gets its \" and \\, a comment
 // refuses a line break, */ and a trailing backslash, HTML gets entities. So
 // a new {{value}} is safe wherever it is put. {{{value}}} (or {{&value}})
 // inserts generated code or several lines as they are: only for text the

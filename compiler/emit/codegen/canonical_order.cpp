@@ -1,4 +1,4 @@
-#include "emit/canonical_order.hpp"
+#include "emit/codegen/canonical_order.hpp"
 
 #include <algorithm>
 #include <sstream>

@@ -1,9 +1,9 @@
-#include "emit/power_optimal_json.hpp"
+#include "emit/report/power_optimal_json.hpp"
 
 #include <cmath>
 #include <limits>
 
-#include "emit/json_values.hpp"
+#include "emit/report/json_values.hpp"
 #include "solve/power_optimal/power_optimal_inverse.hpp"
 
 namespace ambc::emit {

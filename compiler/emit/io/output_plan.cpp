@@ -1,4 +1,4 @@
-#include "emit/output_plan.hpp"
+#include "emit/io/output_plan.hpp"
 
 namespace ambc::emit {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "emit/header_emitter.hpp"
+#include "emit/targets/header_emitter.hpp"
 #include "solve/dynamics/dynamics.hpp"
 
 namespace ambc::emit {

@@ -1,9 +1,9 @@
-#include "emit/canonical_printer.hpp"
+#include "emit/codegen/canonical_printer.hpp"
 
 #include <sstream>
 #include <vector>
 
-#include "emit/canonical_order.hpp"
+#include "emit/codegen/canonical_order.hpp"
 
 namespace ambc::emit {
 

@@ -1,6 +1,6 @@
 // Exact, deterministic maths text for reports and golden files.
 //
-// Operands appear in the canonical order of emit/canonical_order.hpp, so the
+// Operands appear in the canonical order of emit/codegen/canonical_order.hpp, so the
 // text depends only on the mathematical structure, never on GiNaC's
 // address-dependent internal order. Numbers stay exact (1/1000, 7/18*pi),
 // Pi prints as pi, square roots as sqrt(...), powers as x^2, factors with

@@ -1,4 +1,4 @@
-#include "emit/output_writer.hpp"
+#include "emit/io/output_writer.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -22,7 +22,7 @@
 #include <string_view>
 #include <system_error>
 
-#include "emit/output_plan.hpp"
+#include "emit/io/output_plan.hpp"
 #include "interruption.hpp"
 
 namespace ambc::emit {

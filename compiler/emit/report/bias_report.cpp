@@ -1,10 +1,10 @@
-#include "emit/bias_report.hpp"
+#include "emit/report/bias_report.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
-#include "emit/json_values.hpp"
+#include "emit/report/json_values.hpp"
 
 namespace ambc::emit {
 

@@ -1,14 +1,14 @@
-#include "emit/text_report.hpp"
+#include "emit/report/text_report.hpp"
 
 #include <fmt/format.h>
 
-#include "emit/circuit_terms_text.hpp"
+#include "emit/codegen/circuit_terms_text.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <optional>
 
-#include "emit/canonical_printer.hpp"
+#include "emit/codegen/canonical_printer.hpp"
 
 namespace ambc::emit {
 

@@ -1,4 +1,4 @@
-#include "emit/cxx_codegen.hpp"
+#include "emit/codegen/cxx_codegen.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -14,7 +14,7 @@
 #include <unordered_map>
 #include <utility>
 
-#include "emit/canonical_order.hpp"
+#include "emit/codegen/canonical_order.hpp"
 #include "ir/constant_value.hpp"
 
 namespace ambc::emit {

@@ -1,4 +1,4 @@
-#include "emit/power_optimal_emitter.hpp"
+#include "emit/targets/power_optimal_emitter.hpp"
 
 #include <fmt/format.h>
 
@@ -7,10 +7,10 @@
 
 #include "ambc/interpolation.hpp"
 #include "ambc_version.hpp"
-#include "emit/cxx_codegen.hpp"
-#include "emit/cxx_literals.hpp"
-#include "emit/template_renderer.hpp"
-#include "emit/text_escape.hpp"
+#include "emit/codegen/cxx_codegen.hpp"
+#include "emit/codegen/cxx_literals.hpp"
+#include "emit/codegen/template_renderer.hpp"
+#include "emit/codegen/text_escape.hpp"
 
 namespace ambc::emit {
 

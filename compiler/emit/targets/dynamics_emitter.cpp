@@ -1,15 +1,15 @@
-#include "emit/dynamics_emitter.hpp"
+#include "emit/targets/dynamics_emitter.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
 #include "ambc_version.hpp"
-#include "emit/cxx_codegen.hpp"
-#include "emit/cxx_literals.hpp"
-#include "emit/json_values.hpp"
-#include "emit/template_renderer.hpp"
-#include "emit/text_escape.hpp"
+#include "emit/codegen/cxx_codegen.hpp"
+#include "emit/codegen/cxx_literals.hpp"
+#include "emit/report/json_values.hpp"
+#include "emit/codegen/template_renderer.hpp"
+#include "emit/codegen/text_escape.hpp"
 #include "solve/nominal.hpp"
 
 namespace ambc::emit {

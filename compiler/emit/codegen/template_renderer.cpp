@@ -1,11 +1,11 @@
-#include "emit/template_renderer.hpp"
+#include "emit/codegen/template_renderer.hpp"
 
 #include <set>
 #include <stdexcept>
 #include <vector>
 
-#include "emit/templates.hpp"
-#include "emit/text_escape.hpp"
+#include "emit/codegen/templates.hpp"
+#include "emit/codegen/text_escape.hpp"
 
 namespace ambc::emit {
 

@@ -1,4 +1,4 @@
-#include "emit/gnuplot.hpp"
+#include "emit/report/gnuplot.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>

@@ -3,7 +3,7 @@
 // by a fault mask in O(1).
 #pragma once
 
-#include "emit/header_emitter.hpp"
+#include "emit/targets/header_emitter.hpp"
 #include "model/magnetic_model.hpp"
 #include "solve/bias/fault_cases.hpp"
 #include "solve/nominal.hpp"

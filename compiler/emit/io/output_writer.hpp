@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "emit/header_emitter.hpp"
+#include "emit/targets/header_emitter.hpp"
 
 namespace ambc::emit {
 
