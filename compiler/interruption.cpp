@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <thread>
 #include <utility>
@@ -98,5 +100,15 @@ Cleanup::~Cleanup() {
 }
 
 std::unique_lock<std::recursive_mutex> hold() { return std::unique_lock<std::recursive_mutex>(registry().mutex); }
+
+void test_point(const char* point) {
+    static const char* crash = std::getenv("AMBC_TEST_CRASH_AT");
+    if (crash != nullptr && std::strcmp(crash, point) == 0) ::raise(SIGKILL);
+    static const char* interrupt = std::getenv("AMBC_TEST_SIGNAL_AT");
+    if (interrupt != nullptr && std::strcmp(interrupt, point) == 0) {
+        ::kill(::getpid(), SIGINT);
+        ::sleep(30);  // the signal's cleanup ends the process long before
+    }
+}
 
 }  // namespace ambc::interruption

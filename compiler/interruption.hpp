@@ -47,4 +47,15 @@ private:
 // or drop a Cleanup while holding it.
 std::unique_lock<std::recursive_mutex> hold();
 
+// Test hooks, read by tests/cli_check.cmake, tests/output_safety_check.cmake
+// and tests/html_check.cmake only. AMBC_TEST_CRASH_AT=<point> kills the
+// process (SIGKILL) at that point, so a test can show what a kill there
+// leaves behind; AMBC_TEST_SIGNAL_AT=<point> sends the process SIGINT there,
+// as a Ctrl-C at that moment would, and waits for it to end. Points of
+// emit/io/output_writer.cpp: "staging" (one file of the first set staged),
+// "staged" (every set staged, none published), "published" (the first set
+// published, its old folder not yet removed); of emit/report/gnuplot.cpp:
+// "plotting" (a figure's files written, gnuplot not yet run).
+void test_point(const char* point);
+
 }  // namespace ambc::interruption

@@ -2,7 +2,8 @@
 # find where they write, and what they do with it. ambc removes or replaces
 # only what it can prove it wrote; everything else is refused with a message
 # and left as it was. And an interrupted compile (SIGINT while it writes)
-# leaves no staging folder. About 3 s.
+# leaves no staging folder, and one while report --html draws its figures
+# leaves no gnuplot folder. About 3 s.
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR})
 
@@ -196,5 +197,31 @@ expect_unchanged(${html} "${before}" "a refused report (edited page)")
 file(GLOB left ${html}/*.tmp.*)
 if(left)
   message(FATAL_ERROR "report --html left ${left}")
+endif()
+
+# ---- SIGINT while report --html draws: gnuplot's folder goes, no page is written ------
+# (a 2-dof ring, whose report draws a polar figure with gnuplot)
+file(WRITE ${WORK_DIR}/ring.yaml "name: ring
+parameters: {g0: 1.0e-3, N: 100}
+dofs: [x, y]
+poles:
+  - ring: {count: 8, first_angle: 0, gap: g0 - x*cos(theta) - y*sin(theta), area: 1.0e-4, turns: N}
+iron: {saturation: 1.2}
+")
+set(plot_tmp ${WORK_DIR}/plot_tmp)
+set(plot_html ${WORK_DIR}/plot_html)
+file(MAKE_DIRECTORY ${plot_tmp})
+execute_process(COMMAND env --default-signal=INT TMPDIR=${plot_tmp} AMBC_TEST_SIGNAL_AT=plotting
+                        ${AMBC} report ${WORK_DIR}/ring.yaml --html ${plot_html}
+                RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err TIMEOUT 120)
+if(rc STREQUAL "0" OR NOT rc MATCHES "[A-Za-z]")  # a signal, not an exit status
+  message(FATAL_ERROR "SIGINT while plotting: exit ${rc}, expected death by the signal: ${err}")
+endif()
+file(GLOB left LIST_DIRECTORIES true ${plot_tmp}/*)
+if(left)
+  message(FATAL_ERROR "SIGINT while plotting left ${left}")
+endif()
+if(EXISTS ${plot_html}/index.html)
+  message(FATAL_ERROR "SIGINT while plotting wrote ${plot_html}/index.html")
 endif()
 message(STATUS "compile and report --html remove and replace only their own files")

@@ -13,16 +13,13 @@
 
 namespace ambc::fem {
 
-// Runs argv[0] (looked up on PATH) with argv in `dir`, no shell in between,
-// in a process group of its own (ended as a whole on a signal to ambc or at
-// the time limit: interruption.hpp) and with TMPDIR (and Open MPI's session
-// directory, which GetDP's MPI start-up makes there) pointing into `dir`, so
-// that nothing of it outlives ambc's temporary folder. Its stdout and stderr
-// go to dir/<log>.log. `what` says what it was doing, for messages ("meshing
-// operating point 'nominal, bias'"). Throws std::runtime_error naming the
-// tool, its exit status and the tail of its output when it fails, when it
-// runs longer than `time_limit` seconds (killed), and saying so when it is
-// not installed.
+// Runs gmsh or GetDP (argv[0]) in `dir` as child_process.hpp runs a tool,
+// its stdout and stderr in dir/<log>.log. `what` says what it was doing, for
+// messages ("meshing operating point 'nominal, bias'"). Throws
+// std::runtime_error naming the tool, its exit status and the tail of its
+// output when it fails (gmsh also when its log has an Error line, after which
+// it may exit 0), when it runs longer than `time_limit` seconds (killed), and
+// saying so when it is not installed.
 void run_tool(const std::vector<std::string>& argv, const std::filesystem::path& dir, const std::string& log,
               const std::string& what, double time_limit);
 

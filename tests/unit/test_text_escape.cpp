@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "child_process.hpp"
 #include "emit/codegen/template_renderer.hpp"
 #include "emit/codegen/text_escape.hpp"
 #include "fem/cross_section.hpp"
@@ -292,37 +293,23 @@ TEST(TextEscape, FemFilesUnderAHostileNameDifferOnlyInTheShownName) {
 }
 
 // Output of a command run by the shell.
-std::string run(const std::string& command, int& status) {
-    std::string out;
-    FILE* pipe = ::popen(command.c_str(), "r");
-    if (pipe == nullptr) return out;
-    std::array<char, 4096> buffer{};
-    for (std::size_t n; (n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0;) out.append(buffer.data(), n);
-    status = ::pclose(pipe);
-    return out;
-}
-
 const std::vector<std::string> hostile_words = {"it's", "`touch MARKER`", "$(touch MARKER)", "a \\n b \\\\ \"q\"", "@x ${HOME}", "%s %d"};
 
 // gnuplot prints each escaped string back as it was, and runs none of the
 // backquoted commands (which it runs in a double-quoted string).
-TEST(TextEscape, GnuplotAndTheShellReadTheEscapedTextBack) {
+TEST(TextEscape, GnuplotReadsTheEscapedTextBack) {
     const fs::path dir = fs::temp_directory_path() / ("ambc-escape-test-" + std::to_string(::getpid()));
     fs::create_directories(dir);
     std::string script = "set print '-'\n";
     for (const auto& word : hostile_words) script += "set title " + text::gnuplot_string(word) + "\nprint " + text::gnuplot_string(word) + "\n";
     std::ofstream(dir / "t.gp") << script;
-    int status = -1;
-    const std::string printed = run("cd " + text::shell_word(dir.string()) + " && gnuplot t.gp 2>&1", status);
+    const int status = ambc::child_process::run_tool({{"gnuplot", "t.gp"}, dir, dir / "out.txt", "printing", 60, "", ""});
+    std::ifstream in(dir / "out.txt");
+    const std::string printed((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     std::string expected;
     for (const auto& word : hostile_words) expected += word + "\n";
-    EXPECT_EQ(status, 0) << printed;
+    EXPECT_TRUE(ambc::child_process::succeeded(status)) << printed;
     EXPECT_EQ(printed, expected);
-    for (const auto& word : hostile_words) {
-        status = -1;
-        EXPECT_EQ(run("cd " + text::shell_word(dir.string()) + " && printf '%s' " + text::shell_word(word), status), word);
-        EXPECT_EQ(status, 0);
-    }
     EXPECT_FALSE(fs::exists(dir / "MARKER"));
     EXPECT_THROW(text::gnuplot_string("a\nshell"), text::UnsafeText);
     fs::remove_all(dir);

@@ -387,10 +387,5 @@ std::string gnuplot_string(std::string_view value) {
     return out + "'";
 }
 
-std::string shell_word(std::string_view value) {
-    std::string out = "'";
-    for (const char c : value) out += c == '\'' ? "'\\''" : std::string(1, c);
-    return out + "'";
-}
 
 }  // namespace ambc::emit::text

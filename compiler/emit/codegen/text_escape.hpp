@@ -1,6 +1,6 @@
 // Text from a spec (its file name, title, labels, expressions) on its way
 // into the files ambc writes for other tools: C++, Octave, gmsh, GetDP, HTML,
-// JSON, gnuplot and the shell that starts gnuplot. Each of those languages
+// JSON and gnuplot (which ambc starts without a shell: child_process.hpp). Each of those languages
 // has its own rules for where a comment or a string ends and what a
 // backslash does; they are all here, one language beside the next, so that
 // nothing from a spec reaches a tool's input except through them (issue 24:
@@ -104,9 +104,6 @@ std::string html(std::string_view value);
 // 5.4: "set title \"`cmd`\"" runs cmd). A line break, which would end the
 // command, is refused (UnsafeText).
 std::string gnuplot_string(std::string_view value);
-
-// One word for the POSIX shell: in single quotes, each ' as '\''.
-std::string shell_word(std::string_view value);
 
 }  // namespace ambc::emit::text
 

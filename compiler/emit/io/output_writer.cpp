@@ -35,23 +35,6 @@ std::runtime_error system_error(const std::string& what, const fs::path& path, i
     return std::runtime_error(what + " " + path.string() + ": " + std::strerror(error));
 }
 
-// Test hooks, read by tests/cli_check.cmake and tests/output_safety_check.cmake
-// only. AMBC_TEST_CRASH_AT=<point> kills the process (SIGKILL) at that point
-// of writing, so a test can show what a kill there leaves behind;
-// AMBC_TEST_SIGNAL_AT=<point> sends the process SIGINT there, as a Ctrl-C at
-// that moment would, and waits for it to end. Points: "staging" (one file of
-// the first set staged), "staged" (every set staged, none published),
-// "published" (the first set published, its old folder not yet removed).
-void test_point(const char* point) {
-    static const char* crash = std::getenv("AMBC_TEST_CRASH_AT");
-    if (crash != nullptr && std::strcmp(crash, point) == 0) ::raise(SIGKILL);
-    static const char* interrupt = std::getenv("AMBC_TEST_SIGNAL_AT");
-    if (interrupt != nullptr && std::strcmp(interrupt, point) == 0) {
-        ::kill(::getpid(), SIGINT);
-        ::sleep(30);  // the signal's cleanup ends the process long before
-    }
-}
-
 void write_all(int fd, const std::string& content, const fs::path& shown) {
     const char* data = content.data();
     std::size_t left = content.size();
@@ -331,7 +314,7 @@ void stage(const fs::path& output_dir, const std::vector<const GeneratedFile*>& 
                 s.result.written.push_back(file_name);
             }
         }
-        test_point("staging");
+        interruption::test_point("staging");
     }
     for (const auto& old : s.previous)
         if (std::none_of(files.begin(), files.end(), [&](const GeneratedFile* f) {
@@ -382,13 +365,13 @@ std::vector<ReplacedSet> replace_output_sets(const fs::path& output_dir, const s
             }
             stage(output_dir, members, staged.back());
         }
-        test_point("staged");
+        interruption::test_point("staged");
         for (std::size_t i = 0; i < staged.size(); ++i) {
             {
                 auto lock = interruption::hold();
                 publish(staged[i]);
             }
-            if (i == 0) test_point("published");
+            if (i == 0) interruption::test_point("published");
             // The staging path now holds the old folder.
             auto lock = interruption::hold();
             discard(staged[i]);

@@ -1,14 +1,17 @@
 #include "emit/report/gnuplot.hpp"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <memory>
 #include <stdexcept>
+
+#include "child_process.hpp"
+#include "interruption.hpp"
 
 namespace ambc::emit {
 
@@ -17,7 +20,6 @@ namespace {
 // A gnuplot string constant: single-quoted, which gnuplot runs no
 // `backquoted` command in (it does in double quotes).
 std::string quoted(const std::string& s) { return text::gnuplot_string(s); }
-
 
 constexpr const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
                                    "#8c564b", "#e377c2", "#17becf", "#7f7f7f", "#bcbd22"};
@@ -46,8 +48,20 @@ std::string plot_svg(const Plot& plot, int width, int height) {
             throw std::runtime_error("plot '" + plot.title + "': series '" + series.title + "' is in " + series.unit +
                                      ", its axis in " + plot.y_unit);
     namespace fs = std::filesystem;
-    const fs::path dir = fs::temp_directory_path() / ("ambc-plot-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
+    // A folder of its own (two reports drawn at once must not share one),
+    // removed on the way out and, through interruption.hpp, on a signal.
+    std::string pattern = (fs::temp_directory_path() / "ambc-plot-XXXXXX").string();
+    std::unique_ptr<interruption::Cleanup> remove_on_signal;
+    {
+        auto lock = interruption::hold();
+        if (::mkdtemp(pattern.data()) == nullptr)
+            throw std::runtime_error("cannot make a temporary folder for gnuplot in " + fs::temp_directory_path().string());
+        remove_on_signal = std::make_unique<interruption::Cleanup>([pattern] {
+            std::error_code ignored;
+            fs::remove_all(pattern, ignored);
+        });
+    }
+    const fs::path dir = pattern;
     std::ostringstream script;
     script << fmt::format("set encoding utf8\nset terminal svg size {},{} font 'sans,11' background rgb 'white'\n", width, height);
     script << "set output " << quoted((dir / "plot.svg").string()) << "\n";
@@ -90,16 +104,30 @@ std::string plot_svg(const Plot& plot, int width, int height) {
     script << plot_command << "\nunset output\n";
     const fs::path script_path = dir / "plot.gp";
     std::ofstream(script_path) << script.str();
-    const std::string command =
-        "gnuplot " + text::shell_word(script_path.string()) + " 2> " + text::shell_word((dir / "err.txt").string());
-    const int rc = std::system(command.c_str());
+    interruption::test_point("plotting");
+    // No shell: gnuplot reads its script from a file of ambc's, so nothing
+    // of a title or a path is ever a command line.
+    int status = 0;
+    std::string failure;
+    try {
+        status = child_process::run_tool({{"gnuplot", "plot.gp"}, dir, dir / "err.txt", "drawing '" + plot.title + "'", 120,
+                                          " (Debian package gnuplot-nox, scripts/install-deps.sh)", ""});
+    } catch (const std::runtime_error& e) {
+        failure = e.what();
+    }
     std::ifstream svg_in(dir / "plot.svg");
     std::ostringstream svg;
     svg << svg_in.rdbuf();
-    std::error_code ignored;
-    fs::remove_all(dir, ignored);
-    if (rc != 0 || svg.str().find("<svg") == std::string::npos)
-        throw std::runtime_error("gnuplot failed to draw '" + plot.title + "' (is gnuplot installed?)");
+    const std::string said = child_process::tail_of(dir / "err.txt", 6);
+    {
+        auto lock = interruption::hold();
+        std::error_code ignored;
+        fs::remove_all(dir, ignored);
+        remove_on_signal.reset();
+    }
+    if (!failure.empty()) throw std::runtime_error("gnuplot failed to draw '" + plot.title + "': " + failure);
+    if (!child_process::succeeded(status) || svg.str().find("<svg") == std::string::npos)
+        throw std::runtime_error("gnuplot failed to draw '" + plot.title + "' (" + child_process::status_text(status) + ")" + said);
     // Drop the XML prolog and doctype so the SVG can sit inline in HTML.
     const std::string text = svg.str();
     return text.substr(text.find("<svg"));
